@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Every test of the project; exits non-zero on the first failure.
+# Quick native unit tests first, the browser and slow suites after.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+source scripts/env.sh
+
+step() { printf '\n\033[1m== %s\033[0m\n' "$*"; }
+
+step "format and lints"
+cargo fmt --all -- --check
+cargo clippy --workspace --all-targets --locked -- -D warnings
+cargo clippy -p jointlab --target wasm32-unknown-unknown --all-targets --locked -- -D warnings
+
+step "native tests (cargo test --workspace)"
+cargo test --workspace --locked
+
+step "browser unit tests (wasm-bindgen-test in headless Chromium)"
+cargo test -p jointlab --target wasm32-unknown-unknown --locked
+
+step "release build (trunk, wasm-opt)"
+trunk build --release
+
+step "end-to-end tests (Playwright, headless Chromium)"
+node --test --test-concurrency=1 tests/e2e/

@@ -1,0 +1,27 @@
+//! The app shell: header, navigation, and the current page.
+
+use crate::components::{AboutPanel, NavBar, Page};
+use crate::pages::{
+    live::LivePage, patients::PatientsPage, settings::SettingsPage, trials::TrialsPage,
+};
+use leptos::prelude::*;
+
+#[component]
+pub fn App() -> impl IntoView {
+    let (page, set_page) = signal(Page::Live);
+    view! {
+        <header class="app-header">
+            <h1 data-testid="app-title">"JointLab"</h1>
+            <NavBar page set_page />
+        </header>
+        <main class="app-main">
+            {move || match page.get() {
+                Page::Patients => view! { <PatientsPage /> }.into_any(),
+                Page::Live => view! { <LivePage /> }.into_any(),
+                Page::Trials => view! { <TrialsPage /> }.into_any(),
+                Page::Settings => view! { <SettingsPage /> }.into_any(),
+                Page::About => view! { <AboutPanel /> }.into_any(),
+            }}
+        </main>
+    }
+}

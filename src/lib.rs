@@ -1,0 +1,15 @@
+//! # JointLab web app
+//!
+//! A Leptos client-side app: the components live here (not in `main.rs`) so
+//! that the browser tests in `tests/` can mount them one at a time.
+//!
+//! Layout: [`app`] is the shell, [`components`] the reusable pieces,
+//! [`pages`] one module per navigation target, [`build_info`] what the About
+//! panel reports.
+
+pub mod app;
+pub mod build_info;
+pub mod components;
+pub mod pages;
+
+pub use app::App;

@@ -1,0 +1,50 @@
+// The release build renders its shell and navigates, in a real browser.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { serveDist, launchBrowser, screenshot } from './support.mjs';
+
+let server;
+let context;
+
+before(async () => {
+  server = await serveDist();
+  context = await launchBrowser();
+});
+
+after(async () => {
+  await context?.close();
+  await server?.close();
+});
+
+test('the shell renders with its title and navigation', async () => {
+  const page = await context.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto(server.url);
+  await page.getByTestId('app-title').waitFor();
+  assert.equal(await page.getByTestId('app-title').textContent(), 'JointLab');
+  for (const slug of ['patients', 'live', 'trials', 'settings', 'about']) {
+    assert.ok(await page.getByTestId(`nav-${slug}`).isVisible(), `nav-${slug} visible`);
+  }
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('navigation switches pages and About shows the build', async () => {
+  const page = await context.newPage();
+  await page.goto(server.url);
+  await page.getByTestId('page-live').waitFor();
+
+  await page.getByTestId('nav-patients').click();
+  await page.getByTestId('page-patients').waitFor();
+  assert.equal(await page.getByTestId('page-live').count(), 0);
+  assert.equal(await page.getByTestId('nav-patients').getAttribute('aria-current'), 'page');
+
+  await page.getByTestId('nav-about').click();
+  const version = await page.getByTestId('about-version').textContent();
+  assert.match(version, /^\d+\.\d+\.\d+$/);
+  const commit = await page.getByTestId('about-commit').textContent();
+  assert.ok(commit.length > 0);
+  await screenshot(page, 'shell-about');
+  await page.close();
+});
