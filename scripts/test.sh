@@ -11,13 +11,13 @@ step() { printf '\n\033[1m== %s\033[0m\n' "$*"; }
 step "format and lints"
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
-cargo clippy -p jointlab --target wasm32-unknown-unknown --all-targets --locked -- -D warnings
+cargo clippy -p jointlab-app --target wasm32-unknown-unknown --all-targets --locked -- -D warnings
 
 step "native tests (cargo test --workspace)"
 cargo test --workspace --locked
 
 step "browser unit tests (wasm-bindgen-test in headless Chromium)"
-cargo test -p jointlab --target wasm32-unknown-unknown --locked
+cargo test -p jointlab-app --target wasm32-unknown-unknown --locked
 
 step "release build (trunk, wasm-opt)"
 trunk build --release

@@ -42,7 +42,7 @@ fn clicking_a_nav_button_selects_its_page() {
 }
 
 #[wasm_bindgen_test]
-fn the_shell_switches_pages_on_click() {
+async fn the_shell_switches_pages_on_click() {
     let root = container();
     let _handle = mount_to(root.clone(), App);
     assert!(root
@@ -51,7 +51,8 @@ fn the_shell_switches_pages_on_click() {
         .is_some());
 
     by_testid(&root, "nav-settings").click();
-    // Leptos applies the change in the same tick for a synchronous signal.
+    // Leptos re-renders in its next scheduler tick.
+    leptos::task::tick().await;
     assert!(root
         .query_selector("[data-testid='page-settings']")
         .unwrap()

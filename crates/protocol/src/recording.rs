@@ -1,0 +1,554 @@
+//! The Recording CSV (`contracts.md` section 2): a trial's raw data on disk.
+//!
+//! ```text
+//! # key=value           optional metadata lines, any number, first
+//! host_ms,sensor,timestamp,ax,ay,az,gx,gy,gz,mx,my,mz
+//! 181751.8,11,21283,68,213,16283,-103,-120,42,123,-28,194
+//! ```
+//!
+//! Also valid: a file of bare v1 lines as the thesis software saved them
+//! (no header, no host times). The first line that is neither metadata nor
+//! the header decides: the file is then in the bare form.
+//!
+//! Data rows that are not well formed are counted and skipped, like a bad
+//! line from the dongle; what is fatal is a file that says one thing and
+//! means another: a metadata value that does not parse, a header with other
+//! columns. `#` lines after the data are comments and are skipped.
+//!
+//! Rows are split by `csv-core`, so a spreadsheet's quoted numbers (`"11"`)
+//! read as the numbers they are.
+
+use crate::line::{format_v1, parse_v1_fields, V1_FIELDS};
+use crate::malformed::Malformed;
+use crate::packet::{Packet, Scale, SensorId};
+use alloc::string::{String, ToString};
+use alloc::vec::Vec;
+use core::fmt;
+
+/// The header line of the header form.
+pub const HEADER: &str = "host_ms,sensor,timestamp,ax,ay,az,gx,gy,gz,mx,my,mz";
+const COLUMNS: usize = V1_FIELDS + 1;
+
+/// The `# key=value` lines, in file order, with the keys JointLab understands
+/// parsed out. Unknown keys are kept (and written back) untouched.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Metadata {
+    /// Every entry, in order (known keys included).
+    pub entries: Vec<(String, String)>,
+}
+
+impl Metadata {
+    /// The value of `key`, if present (the last one wins).
+    pub fn get(&self, key: &str) -> Option<&str> {
+        self.entries
+            .iter()
+            .rev()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
+    }
+
+    /// Sets `key`, replacing an earlier value in place, or appending.
+    pub fn set(&mut self, key: &str, value: impl ToString) {
+        let value = value.to_string();
+        match self.entries.iter_mut().find(|(k, _)| k == key) {
+            Some(entry) => entry.1 = value,
+            None => self.entries.push((key.to_string(), value)),
+        }
+    }
+
+    /// The scales, from `acc_lsb_per_g`, `gyro_lsb_per_dps`, `mag_ut_per_lsb`
+    /// (thesis defaults where absent). Validated when the file is read.
+    pub fn scale(&self) -> Scale {
+        let read = |key, default| self.get(key).and_then(parse_positive).unwrap_or(default);
+        Scale {
+            acc_lsb_per_g: read("acc_lsb_per_g", Scale::THESIS.acc_lsb_per_g),
+            gyro_lsb_per_dps: read("gyro_lsb_per_dps", Scale::THESIS.gyro_lsb_per_dps),
+            mag_ut_per_lsb: read("mag_ut_per_lsb", Scale::THESIS.mag_ut_per_lsb),
+        }
+    }
+
+    /// The hand sensor's id (`hand=11`), if given.
+    pub fn hand(&self) -> Option<SensorId> {
+        self.get("hand").and_then(parse_id)
+    }
+
+    /// The forearm sensor's id (`forearm=12`), if given.
+    pub fn forearm(&self) -> Option<SensorId> {
+        self.get("forearm").and_then(parse_id)
+    }
+
+    /// Checks the known keys; the error says which key and why.
+    fn validate(&self, key: &str, value: &str) -> Result<(), String> {
+        match key {
+            "acc_lsb_per_g" | "gyro_lsb_per_dps" | "mag_ut_per_lsb" => parse_positive(value)
+                .map(|_| ())
+                .ok_or_else(|| alloc::format!("{key}={value:?} is not a positive number")),
+            "hand" | "forearm" => parse_id(value)
+                .map(|_| ())
+                .ok_or_else(|| alloc::format!("{key}={value:?} is not a two-digit sensor id")),
+            _ => Ok(()),
+        }
+    }
+}
+
+fn parse_positive(value: &str) -> Option<f64> {
+    value
+        .trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite() && *v > 0.0)
+}
+
+fn parse_id(value: &str) -> Option<SensorId> {
+    SensorId::parse(value.trim().as_bytes())
+}
+
+/// One data row.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Row {
+    /// When the line reached the computer, ms (any origin); `None` when unknown.
+    pub host_ms: Option<f64>,
+    pub packet: Packet,
+}
+
+/// What one line of a recording is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Item {
+    /// A `# key=value` line before the data (already stored in [`RecordingParser::metadata`]).
+    Metadata,
+    /// The header line.
+    Header,
+    Row(Row),
+    /// A data row that is not well formed: counted and skipped.
+    Malformed(Malformed),
+    /// A blank line, or a comment after the data.
+    Skipped,
+}
+
+/// A recording that cannot be read as it says it is; names the line (1-based).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RecordingError {
+    pub line: u64,
+    pub message: String,
+}
+
+impl fmt::Display for RecordingError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "line {}: {}", self.line, self.message)
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for RecordingError {}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Form {
+    /// Still in the metadata lines.
+    Undecided,
+    Header,
+    Bare,
+}
+
+/// Parses a recording one line at a time (no I/O; see [`read`] for files).
+#[derive(Clone, Debug)]
+pub struct RecordingParser {
+    form: Form,
+    line: u64,
+    metadata: Metadata,
+}
+
+impl Default for RecordingParser {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl RecordingParser {
+    pub fn new() -> Self {
+        Self {
+            form: Form::Undecided,
+            line: 0,
+            metadata: Metadata::default(),
+        }
+    }
+
+    /// The metadata read so far.
+    pub fn metadata(&self) -> &Metadata {
+        &self.metadata
+    }
+
+    /// `true` once a header line was read (host times are a column).
+    pub fn has_header(&self) -> bool {
+        self.form == Form::Header
+    }
+
+    /// 1-based number of the last line parsed.
+    pub fn line_number(&self) -> u64 {
+        self.line
+    }
+
+    /// Parses the next line (without its `\n`; a trailing `\r` is fine).
+    pub fn parse_line(&mut self, line: &[u8]) -> Result<Item, RecordingError> {
+        self.line += 1;
+        let line = line.strip_suffix(b"\r").unwrap_or(line);
+        if line.is_empty() {
+            return Ok(Item::Skipped);
+        }
+        if line[0] == b'#' {
+            if self.form != Form::Undecided {
+                return Ok(Item::Skipped);
+            }
+            return self.parse_metadata(&line[1..]).map(|()| Item::Metadata);
+        }
+        if self.form == Form::Undecided {
+            if line.starts_with(b"host_ms") {
+                let header = core::str::from_utf8(line).unwrap_or("");
+                let columns: Vec<&str> = header.split(',').map(str::trim).collect();
+                if columns.join(",") != HEADER {
+                    return Err(self.error(alloc::format!(
+                        "the header must be `{HEADER}`, found `{}`",
+                        header.escape_default()
+                    )));
+                }
+                self.form = Form::Header;
+                return Ok(Item::Header);
+            }
+            self.form = Form::Bare;
+        }
+        let mut fields = [&[][..]; COLUMNS];
+        let mut storage = [0u8; crate::decoder::MAX_LINE_BYTES];
+        let count = match split_csv(line, &mut storage, &mut fields) {
+            Some(count) => count,
+            None => return Ok(Item::Malformed(Malformed::TooLong)),
+        };
+        let row = match self.form {
+            Form::Header => {
+                if count != COLUMNS {
+                    return Ok(Item::Malformed(Malformed::FieldCount));
+                }
+                match (parse_host_ms(fields[0]), parse_v1_fields(&fields[1..])) {
+                    (Ok(host_ms), Ok(packet)) => Row { host_ms, packet },
+                    (Err(reason), _) | (_, Err(reason)) => return Ok(Item::Malformed(reason)),
+                }
+            }
+            _ => match parse_v1_fields(&fields[..count.min(V1_FIELDS)]) {
+                Ok(packet) if count == V1_FIELDS => Row {
+                    host_ms: None,
+                    packet,
+                },
+                Ok(_) => return Ok(Item::Malformed(Malformed::FieldCount)),
+                Err(reason) => return Ok(Item::Malformed(reason)),
+            },
+        };
+        Ok(Item::Row(row))
+    }
+
+    fn parse_metadata(&mut self, text: &[u8]) -> Result<(), RecordingError> {
+        let text = core::str::from_utf8(text)
+            .map_err(|_| self.error("a metadata line is not UTF-8 text".into()))?;
+        let Some((key, value)) = text.split_once('=') else {
+            // A `#` line without `=` is a comment.
+            return Ok(());
+        };
+        let (key, value) = (key.trim(), value.trim());
+        self.metadata
+            .validate(key, value)
+            .map_err(|message| self.error(message))?;
+        self.metadata.entries.push((key.into(), value.into()));
+        Ok(())
+    }
+
+    fn error(&self, message: String) -> RecordingError {
+        RecordingError {
+            line: self.line,
+            message,
+        }
+    }
+}
+
+fn parse_host_ms(field: &[u8]) -> Result<Option<f64>, Malformed> {
+    if field.is_empty() {
+        return Ok(None);
+    }
+    core::str::from_utf8(field)
+        .ok()
+        .and_then(|s| s.parse::<f64>().ok())
+        .filter(|v| v.is_finite())
+        .map(Some)
+        .ok_or(Malformed::NotANumber)
+}
+
+/// Splits one CSV row into at most `fields.len()` fields (more counts as
+/// one extra, so the caller sees a wrong field count); `None` if too long.
+fn split_csv<'a>(line: &[u8], storage: &'a mut [u8], fields: &mut [&'a [u8]]) -> Option<usize> {
+    let mut reader = csv_core::Reader::new();
+    let mut ends = [0usize; COLUMNS + 1];
+    let (mut input, mut written, mut count) = (line, 0, 0);
+    loop {
+        // Field ends are cumulative over the calls for one record.
+        let (result, read, wrote, ended) =
+            reader.read_record(input, &mut storage[written..], &mut ends[count..]);
+        input = &input[read..];
+        written += wrote;
+        count += ended;
+        match result {
+            csv_core::ReadRecordResult::InputEmpty => continue,
+            csv_core::ReadRecordResult::OutputFull => return None,
+            csv_core::ReadRecordResult::OutputEndsFull => return Some(COLUMNS + 1),
+            csv_core::ReadRecordResult::Record | csv_core::ReadRecordResult::End => break,
+        }
+    }
+    let storage: &'a [u8] = storage;
+    let mut start = 0;
+    for (slot, &end) in fields.iter_mut().zip(&ends[..count]) {
+        *slot = &storage[start..end];
+        start = end;
+    }
+    Some(count)
+}
+
+/// Writes a recording: metadata, header, rows. Reading what it wrote gives
+/// back the same metadata and rows, and writing those again the same bytes.
+pub struct RecordingWriter<W: fmt::Write> {
+    out: W,
+}
+
+impl<W: fmt::Write> RecordingWriter<W> {
+    /// Writes the metadata lines and the header.
+    pub fn new(mut out: W, metadata: &Metadata) -> Result<Self, fmt::Error> {
+        for (key, value) in &metadata.entries {
+            writeln!(out, "# {key}={value}")?;
+        }
+        writeln!(out, "{HEADER}")?;
+        Ok(Self { out })
+    }
+
+    pub fn write_row(&mut self, row: &Row) -> fmt::Result {
+        if let Some(host_ms) = row.host_ms {
+            write!(self.out, "{host_ms}")?;
+        }
+        self.out.write_char(',')?;
+        format_v1(&row.packet, &mut self.out)?;
+        self.out.write_char('\n')
+    }
+
+    pub fn into_inner(self) -> W {
+        self.out
+    }
+}
+
+/// A whole recording in memory.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Recording {
+    pub metadata: Metadata,
+    pub rows: Vec<Row>,
+    /// Whether the file had the header line (else: bare thesis lines).
+    pub has_header: bool,
+    /// Rejected rows by reason.
+    pub malformed: crate::MalformedCounts,
+    /// The first rejected rows (at most [`Recording::MALFORMED_LINES_KEPT`]), 1-based line and reason.
+    pub malformed_lines: Vec<(u64, Malformed)>,
+}
+
+impl Recording {
+    pub const MALFORMED_LINES_KEPT: usize = 20;
+
+    /// Parses a recording held in memory (lines split on `\n`).
+    pub fn parse(bytes: &[u8]) -> Result<Self, RecordingError> {
+        let mut builder = RecordingBuilder::default();
+        let body = bytes.strip_suffix(b"\n").unwrap_or(bytes);
+        if !bytes.is_empty() {
+            for line in body.split(|&b| b == b'\n') {
+                builder.line(line)?;
+            }
+        }
+        Ok(builder.finish())
+    }
+
+    /// The recording as CSV text in the header form.
+    pub fn to_csv(&self) -> String {
+        let mut writer = RecordingWriter::new(String::new(), &self.metadata)
+            .expect("writing to a String cannot fail");
+        for row in &self.rows {
+            writer
+                .write_row(row)
+                .expect("writing to a String cannot fail");
+        }
+        writer.into_inner()
+    }
+
+    /// The distinct sensor ids, in ascending order.
+    pub fn sensor_ids(&self) -> Vec<SensorId> {
+        let mut ids: Vec<SensorId> = self.rows.iter().map(|r| r.packet.id).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        ids
+    }
+}
+
+/// Collects a [`Recording`] line by line (shared by the in-memory and file readers).
+#[derive(Default)]
+pub struct RecordingBuilder {
+    parser: RecordingParser,
+    recording: Recording,
+}
+
+impl RecordingBuilder {
+    pub fn line(&mut self, line: &[u8]) -> Result<(), RecordingError> {
+        match self.parser.parse_line(line)? {
+            Item::Row(row) => self.recording.rows.push(row),
+            Item::Malformed(reason) => {
+                self.recording.malformed.add(reason);
+                if self.recording.malformed_lines.len() < Recording::MALFORMED_LINES_KEPT {
+                    self.recording
+                        .malformed_lines
+                        .push((self.parser.line_number(), reason));
+                }
+            }
+            Item::Metadata | Item::Header | Item::Skipped => {}
+        }
+        Ok(())
+    }
+
+    pub fn finish(mut self) -> Recording {
+        self.recording.metadata = self.parser.metadata().clone();
+        self.recording.has_header = self.parser.has_header();
+        self.recording
+    }
+}
+
+/// Reads a recording from any buffered reader (a file, standard input).
+#[cfg(feature = "std")]
+pub fn read(mut input: impl std::io::BufRead) -> Result<Recording, ReadError> {
+    let mut builder = RecordingBuilder::default();
+    let mut line = Vec::with_capacity(128);
+    loop {
+        line.clear();
+        if input.read_until(b'\n', &mut line)? == 0 {
+            break;
+        }
+        let text = line.strip_suffix(b"\n").unwrap_or(&line);
+        builder.line(text)?;
+    }
+    Ok(builder.finish())
+}
+
+/// Reading a recording file failed.
+#[cfg(feature = "std")]
+#[derive(Debug)]
+pub enum ReadError {
+    Io(std::io::Error),
+    Format(RecordingError),
+}
+
+#[cfg(feature = "std")]
+impl fmt::Display for ReadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ReadError::Io(e) => write!(f, "{e}"),
+            ReadError::Format(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for ReadError {}
+
+#[cfg(feature = "std")]
+impl From<std::io::Error> for ReadError {
+    fn from(e: std::io::Error) -> Self {
+        ReadError::Io(e)
+    }
+}
+
+#[cfg(feature = "std")]
+impl From<RecordingError> for ReadError {
+    fn from(e: RecordingError) -> Self {
+        ReadError::Format(e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const EXAMPLE: &str = "# acc_lsb_per_g=8192\n# hand=12\n# forearm=11\n# rig=bench 3\n\
+        host_ms,sensor,timestamp,ax,ay,az,gx,gy,gz,mx,my,mz\n\
+        181751.8,11,21283,68,213,16283,-103,-120,42,123,-28,194\n\
+        ,12,-5,0,0,8192,0,0,0,0,0,0\n";
+
+    #[test]
+    fn reads_metadata_header_and_rows() {
+        let rec = Recording::parse(EXAMPLE.as_bytes()).unwrap();
+        assert!(rec.has_header);
+        assert_eq!(rec.metadata.scale().acc_lsb_per_g, 8192.0);
+        assert_eq!(rec.metadata.scale().gyro_lsb_per_dps, 131.0);
+        assert_eq!(rec.metadata.hand(), SensorId::from_number(12));
+        assert_eq!(rec.metadata.forearm(), SensorId::from_number(11));
+        assert_eq!(rec.metadata.get("rig"), Some("bench 3"));
+        assert_eq!(rec.rows.len(), 2);
+        assert_eq!(rec.rows[0].host_ms, Some(181751.8));
+        assert_eq!(rec.rows[1].host_ms, None);
+        assert_eq!(rec.rows[1].packet.timestamp_ms, -5);
+    }
+
+    #[test]
+    fn writes_back_exactly_what_it_read() {
+        let rec = Recording::parse(EXAMPLE.as_bytes()).unwrap();
+        assert_eq!(rec.to_csv(), EXAMPLE);
+    }
+
+    #[test]
+    fn bare_thesis_lines_are_a_recording_and_noise_is_counted() {
+        let text = "3,42,123,-28,194\r\n11,0,1,2,3,4,5,6,7,8,9\r\n12,0,1,2,3,4,5,6,7,8,9\r\n";
+        let rec = Recording::parse(text.as_bytes()).unwrap();
+        assert!(!rec.has_header);
+        assert_eq!(rec.rows.len(), 2);
+        assert_eq!(rec.malformed.get(Malformed::FieldCount), 1);
+        assert_eq!(rec.malformed_lines, [(1, Malformed::FieldCount)]);
+        assert_eq!(rec.sensor_ids().len(), 2);
+    }
+
+    #[test]
+    fn quoted_numbers_from_a_spreadsheet_read_as_numbers() {
+        let text = format!("{HEADER}\n\"10.5\",\"11\",1,2,3,4,5,6,7,8,9,10\n");
+        let rec = Recording::parse(text.as_bytes()).unwrap();
+        assert_eq!(rec.rows[0].host_ms, Some(10.5));
+        assert_eq!(rec.rows[0].packet.id.number(), 11);
+    }
+
+    #[test]
+    fn bad_rows_are_counted_with_their_line() {
+        let text = format!("# a=b\n{HEADER}\n1,11,1,2,3\nx,11,1,2,3,4,5,6,7,8,9,10\n1,11,1,2,3,4,5,6,7,8,9,99999\n");
+        let rec = Recording::parse(text.as_bytes()).unwrap();
+        assert!(rec.rows.is_empty());
+        assert_eq!(
+            rec.malformed_lines,
+            [
+                (3, Malformed::FieldCount),
+                (4, Malformed::NotANumber),
+                (5, Malformed::OutOfRange)
+            ]
+        );
+    }
+
+    #[test]
+    fn fatal_errors_name_the_line() {
+        let err = Recording::parse(b"# hand=1\n").unwrap_err();
+        assert_eq!(err.line, 1);
+        assert!(err.message.contains("hand"), "{}", err.message);
+        let err = Recording::parse(b"# x=1\nhost_ms,sensor,time\n").unwrap_err();
+        assert_eq!(err.line, 2);
+        assert!(err.to_string().starts_with("line 2: the header must be"));
+        let err = Recording::parse(b"# gyro_lsb_per_dps=-3\n").unwrap_err();
+        assert!(err.message.contains("gyro_lsb_per_dps"));
+    }
+
+    #[test]
+    fn comments_after_data_and_blank_lines_are_skipped() {
+        let text = format!("{HEADER}\n\n1,11,1,2,3,4,5,6,7,8,9,10\n# note\n");
+        let rec = Recording::parse(text.as_bytes()).unwrap();
+        assert_eq!(rec.rows.len(), 1);
+        assert_eq!(rec.malformed.total(), 0);
+    }
+}
