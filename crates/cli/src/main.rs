@@ -1,13 +1,38 @@
-//! `jointlab`: the native command line for researchers with many trials.
-//! Each subcommand is a thin adapter from files to the pure crates.
+//! `jointlab`: the native command line for researchers with many trials
+//! (`contracts.md` section 4). Each subcommand is a thin adapter from files
+//! to the pure crates; errors are one line on standard error, exit code 1.
 
-use clap::Parser;
+mod input;
+mod inspect;
 
-/// Wrist-angle tools for JointLab recordings (see `contracts.md` section 4).
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Wrist-angle tools for JointLab recordings.
 #[derive(Parser)]
 #[command(name = "jointlab", version, about)]
-struct Cli {}
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
 
-fn main() {
-    let _ = Cli::parse();
+#[derive(Subcommand)]
+enum Command {
+    /// Per-sensor stream statistics: packets, loss, bursts, duplicates, rate, jitter.
+    Inspect(inspect::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Inspect(args) => inspect::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            // `{:#}` joins the context chain on one line: "file: line 3: ...".
+            eprintln!("jointlab: {error:#}");
+            ExitCode::FAILURE
+        }
+    }
 }

@@ -64,12 +64,15 @@ impl LineDecoder {
                 let len = core::mem::take(&mut self.partial_len);
                 let line = self.partial;
                 self.finish_line(&line[..len], &mut on_line);
+            } else {
+                // The line grew too long in this chunk, and it ends here.
+                self.discarding = false;
+                self.report(Malformed::TooLong, &mut on_line);
             }
         }
         if !self.discarding && !self.append(bytes) {
             // Over-long: report once now, skip the rest up to the next newline.
-            on_line(Decoded::Malformed(Malformed::TooLong));
-            self.malformed.add(Malformed::TooLong);
+            self.report(Malformed::TooLong, &mut on_line);
         }
     }
 
@@ -109,8 +112,7 @@ impl LineDecoder {
 
     fn finish_line(&mut self, line: &[u8], on_line: &mut impl FnMut(Decoded)) {
         if line.len() > MAX_LINE_BYTES {
-            self.malformed.add(Malformed::TooLong);
-            on_line(Decoded::Malformed(Malformed::TooLong));
+            self.report(Malformed::TooLong, on_line);
             return;
         }
         if line.is_empty() || line == b"\r" {
@@ -121,11 +123,13 @@ impl LineDecoder {
                 self.packets += 1;
                 on_line(Decoded::Packet(packet));
             }
-            Err(reason) => {
-                self.malformed.add(reason);
-                on_line(Decoded::Malformed(reason));
-            }
+            Err(reason) => self.report(reason, on_line),
         }
+    }
+
+    fn report(&mut self, reason: Malformed, on_line: &mut impl FnMut(Decoded)) {
+        self.malformed.add(reason);
+        on_line(Decoded::Malformed(reason));
     }
 }
 
@@ -173,6 +177,17 @@ mod tests {
         assert!(matches!(out[1], Decoded::Packet(_)));
         assert_eq!(decoder.malformed().get(Malformed::TooLong), 1);
         assert!(core::mem::size_of::<LineDecoder>() < 512);
+    }
+
+    #[test]
+    fn a_line_that_grows_too_long_across_chunks_is_reported_and_the_next_line_kept() {
+        let long = [b'5'; 100];
+        // The second chunk holds the end of the long line and a whole good line.
+        let second = [&long[..], b"\n", LINE].concat();
+        let (out, decoder) = decode_all(&[&long, &second]);
+        assert_eq!(out.len(), 2);
+        assert_eq!(out[0], Decoded::Malformed(Malformed::TooLong));
+        assert_eq!(decoder.packets(), 1);
     }
 
     #[test]

@@ -12,6 +12,7 @@
 //! | [`stream`] | [`StreamTracker`]: timestamp unwrap, loss, bursts, duplicates, rate, jitter |
 //! | [`clock`] | [`ClockFit`]: one sensor's clock mapped onto the host's time base |
 //! | [`recording`] | the Recording CSV of `contracts.md` section 2, reader and writer |
+//! | [`summary`] | per-sensor statistics of a whole recording |
 //!
 //! `no_std` with `alloc`, so the firmware can share the formats; the `std`
 //! feature (default) adds the file adapters.
@@ -27,6 +28,7 @@ pub mod packet;
 pub mod radio;
 pub mod recording;
 pub mod stream;
+pub mod summary;
 
 pub use clock::ClockFit;
 pub use decoder::{Decoded, LineDecoder};

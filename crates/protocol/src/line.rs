@@ -25,6 +25,60 @@ pub const BATTERY_UNKNOWN: u8 = 255;
 /// Parses one line (no `\n`; a single trailing `\r` is allowed).
 pub fn parse_line(line: &[u8]) -> Result<Packet, Malformed> {
     let line = line.strip_suffix(b"\r").unwrap_or(line);
+    if let Some(packet) = fast_v1(line) {
+        return Ok(packet);
+    }
+    classify(line)
+}
+
+/// One pass over a well-formed v1 line (the common case on the wire);
+/// `None` for anything else, which [`classify`] then parses field by field
+/// to name the reason.
+fn fast_v1(line: &[u8]) -> Option<Packet> {
+    let (id, rest) = match line {
+        [b @ b'0'..=b'9', s @ b'0'..=b'9', b',', rest @ ..] => (
+            SensorId {
+                batch: b - b'0',
+                sensor: s - b'0',
+            },
+            rest,
+        ),
+        _ => return None,
+    };
+    let mut values = [0i16; V1_FIELDS - 1];
+    let mut bytes = rest.iter();
+    for (index, slot) in values.iter_mut().enumerate() {
+        let mut negative = false;
+        let mut magnitude: i32 = 0;
+        let mut digits = 0;
+        loop {
+            match bytes.next() {
+                Some(&d @ b'0'..=b'9') if digits < 6 => {
+                    magnitude = magnitude * 10 + i32::from(d - b'0');
+                    digits += 1;
+                }
+                Some(b'-') if digits == 0 && !negative => negative = true,
+                Some(b',') if digits > 0 && index < V1_FIELDS - 2 => break,
+                None if digits > 0 && index == V1_FIELDS - 2 => break,
+                _ => return None,
+            }
+        }
+        let value = if negative { -magnitude } else { magnitude };
+        *slot = i16::try_from(value).ok()?;
+    }
+    let [timestamp_ms, ax, ay, az, gx, gy, gz, mx, my, mz] = values;
+    Some(Packet {
+        id,
+        timestamp_ms,
+        accel: [ax, ay, az],
+        gyro: [gx, gy, gz],
+        mag: [mx, my, mz],
+        status: None,
+    })
+}
+
+/// The general parser: v2 lines, and the exact reason a line is malformed.
+fn classify(line: &[u8]) -> Result<Packet, Malformed> {
     if line.iter().any(|&b| !(0x20..0x7f).contains(&b)) {
         return Err(Malformed::NonAscii);
     }
@@ -296,6 +350,20 @@ mod tests {
                 .battery_percent,
             None
         );
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    proptest::proptest! {
+        /// The one-pass fast path accepts exactly what the general parser
+        /// accepts, with the same result.
+        #[test]
+        fn fast_path_agrees_with_the_general_parser(line in "[0-9]{2}(,-?[0-9]{1,6}){10}|[0-9,-]{0,70}") {
+            if let Some(fast) = fast_v1(line.as_bytes()) {
+                proptest::prop_assert_eq!(classify(line.as_bytes()), Ok(fast));
+            } else {
+                proptest::prop_assert!(classify(line.as_bytes()).is_err(), "{}", line);
+            }
+        }
     }
 
     #[test]

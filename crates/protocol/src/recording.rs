@@ -152,6 +152,8 @@ enum Form {
 /// Parses a recording one line at a time (no I/O; see [`read`] for files).
 #[derive(Clone, Debug)]
 pub struct RecordingParser {
+    /// Reused for every row: building one costs more than parsing a row.
+    csv: csv_core::Reader,
     form: Form,
     line: u64,
     metadata: Metadata,
@@ -166,6 +168,7 @@ impl Default for RecordingParser {
 impl RecordingParser {
     pub fn new() -> Self {
         Self {
+            csv: csv_core::Reader::new(),
             form: Form::Undecided,
             line: 0,
             metadata: Metadata::default(),
@@ -217,7 +220,7 @@ impl RecordingParser {
         }
         let mut fields = [&[][..]; COLUMNS];
         let mut storage = [0u8; crate::decoder::MAX_LINE_BYTES];
-        let count = match split_csv(line, &mut storage, &mut fields) {
+        let count = match split_csv(&mut self.csv, line, &mut storage, &mut fields) {
             Some(count) => count,
             None => return Ok(Item::Malformed(Malformed::TooLong)),
         };
@@ -280,8 +283,12 @@ fn parse_host_ms(field: &[u8]) -> Result<Option<f64>, Malformed> {
 
 /// Splits one CSV row into at most `fields.len()` fields (more counts as
 /// one extra, so the caller sees a wrong field count); `None` if too long.
-fn split_csv<'a>(line: &[u8], storage: &'a mut [u8], fields: &mut [&'a [u8]]) -> Option<usize> {
-    let mut reader = csv_core::Reader::new();
+fn split_csv<'a>(
+    reader: &mut csv_core::Reader,
+    line: &[u8],
+    storage: &'a mut [u8],
+    fields: &mut [&'a [u8]],
+) -> Option<usize> {
     let mut ends = [0usize; COLUMNS + 1];
     let (mut input, mut written, mut count) = (line, 0, 0);
     loop {
@@ -293,8 +300,14 @@ fn split_csv<'a>(line: &[u8], storage: &'a mut [u8], fields: &mut [&'a [u8]]) ->
         count += ended;
         match result {
             csv_core::ReadRecordResult::InputEmpty => continue,
-            csv_core::ReadRecordResult::OutputFull => return None,
-            csv_core::ReadRecordResult::OutputEndsFull => return Some(COLUMNS + 1),
+            csv_core::ReadRecordResult::OutputFull => {
+                reader.reset();
+                return None;
+            }
+            csv_core::ReadRecordResult::OutputEndsFull => {
+                reader.reset();
+                return Some(COLUMNS + 1);
+            }
             csv_core::ReadRecordResult::Record | csv_core::ReadRecordResult::End => break,
         }
     }
@@ -325,7 +338,14 @@ impl<W: fmt::Write> RecordingWriter<W> {
 
     pub fn write_row(&mut self, row: &Row) -> fmt::Result {
         if let Some(host_ms) = row.host_ms {
-            write!(self.out, "{host_ms}")?;
+            // Shortest text that reads back to the same f64; exponent form
+            // only where plain digits would run long (the line is bounded).
+            let magnitude = host_ms.abs();
+            if magnitude == 0.0 || (1e-6..1e16).contains(&magnitude) {
+                write!(self.out, "{host_ms}")?;
+            } else {
+                write!(self.out, "{host_ms:e}")?;
+            }
         }
         self.out.write_char(',')?;
         format_v1(&row.packet, &mut self.out)?;

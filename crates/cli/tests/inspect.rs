@@ -1,0 +1,120 @@
+//! `jointlab inspect`, run as the real binary on files written here.
+
+use serde_json::Value;
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn jointlab(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_jointlab"))
+        .args(args)
+        .output()
+        .expect("the jointlab binary runs")
+}
+
+fn temp_file(name: &str, contents: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("jointlab-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, contents).unwrap();
+    path
+}
+
+/// Two sensors at 100 Hz for 10 s; sensor 12 loses samples 100..103 (one
+/// burst of 3) and 500 (one random loss); one garbage line and one half line.
+fn recording_with_known_loss() -> String {
+    let mut text = String::from(
+        "# hand=11\n# forearm=12\nhost_ms,sensor,timestamp,ax,ay,az,gx,gy,gz,mx,my,mz\n",
+    );
+    for k in 0..1000 {
+        let t = (30_000 + k * 10) as u16 as i16; // wraps at 32767 along the way
+        text += &format!("{}.0,11,{t},0,0,16384,0,0,0,0,0,0\n", 1000 + k * 10);
+        if !(100..103).contains(&k) && k != 500 {
+            text += &format!(
+                "{}.5,12,{},0,0,16384,0,0,0,0,0,0\n",
+                1000 + k * 10,
+                t.wrapping_add(7)
+            );
+        }
+        if k == 50 {
+            text += "garbage\n12,1,2,3\n";
+        }
+    }
+    text
+}
+
+#[test]
+fn json_reports_the_injected_loss() {
+    let path = temp_file("loss.csv", &recording_with_known_loss());
+    let out = jointlab(&["inspect", path.to_str().unwrap(), "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let sensors = report["sensors"].as_array().unwrap();
+    assert_eq!(sensors.len(), 2);
+    assert_eq!(sensors[0]["id"], "11");
+    assert_eq!(sensors[0]["packets"], 1000);
+    assert_eq!(sensors[0]["lost"], 0);
+    assert_eq!(sensors[1]["id"], "12");
+    assert_eq!(sensors[1]["packets"], 996);
+    assert_eq!(sensors[1]["lost"], 4);
+    assert_eq!(sensors[1]["bursts"], 1);
+    assert_eq!(sensors[1]["longest_gap_ms"], 40.0);
+    assert_eq!(sensors[1]["duplicates"], 0);
+    assert!((sensors[0]["rate_hz"].as_f64().unwrap() - 100.0).abs() < 0.01);
+    assert_eq!(report["malformed"]["total"], 2);
+    assert_eq!(report["malformed"]["by_reason"]["field_count"], 2);
+}
+
+#[test]
+fn table_names_sensors_and_malformed_lines() {
+    let path = temp_file("table.csv", &recording_with_known_loss());
+    let out = jointlab(&["inspect", path.to_str().unwrap()]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.lines().nth(1).unwrap().starts_with("11 "), "{text}");
+    assert!(
+        text.contains("malformed lines: 2 (field_count 2); first at line"),
+        "{text}"
+    );
+}
+
+#[test]
+fn unusable_input_is_one_line_naming_file_and_line_with_exit_1() {
+    let path = temp_file("bad-meta.csv", "# gyro_lsb_per_dps=fast\nhost_ms,sensor\n");
+    let out = jointlab(&["inspect", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("bad-meta.csv: line 1:") && err.contains("gyro_lsb_per_dps"),
+        "{err}"
+    );
+
+    let missing = jointlab(&["inspect", "/nonexistent/x.csv"]);
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("/nonexistent/x.csv: cannot open"));
+
+    let empty = temp_file("noise.csv", "hello\nworld\n");
+    let out = jointlab(&["inspect", empty.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("line 1: no well-formed data row"));
+}
+
+#[test]
+fn reads_gzip_compressed_recordings() {
+    use std::io::Write;
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+    gz.write_all(recording_with_known_loss().as_bytes())
+        .unwrap();
+    let dir = std::env::temp_dir().join(format!("jointlab-cli-gz-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("rec.csv.gz");
+    std::fs::write(&path, gz.finish().unwrap()).unwrap();
+    let out = jointlab(&["inspect", path.to_str().unwrap(), "--json"]);
+    assert!(out.status.success());
+    let report: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["sensors"][1]["lost"], 4);
+}
