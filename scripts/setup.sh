@@ -47,6 +47,17 @@ if ! grep -q "wasm_bindgen = \"$WASM_BINDGEN_VERSION\"" Trunk.toml; then
   exit 1
 fi
 
+# The pinned nightly (rust-nightly.txt) and cargo-fuzz, for the fuzz runs.
+NIGHTLY=$(cat rust-nightly.txt)
+if ! rustup run "$NIGHTLY" rustc --version >/dev/null 2>&1; then
+  say "installing the $NIGHTLY toolchain (for cargo fuzz)"
+  rustup toolchain install "$NIGHTLY" --profile minimal
+fi
+if [ "$(cargo fuzz --version 2>/dev/null)" != "cargo-fuzz 0.13.2" ]; then
+  say "installing cargo-fuzz 0.13.2 (about 3 minutes)"
+  cargo install cargo-fuzz --version 0.13.2 --locked
+fi
+
 # Node packages: playwright-core (drives /usr/bin/chromium) and binaryen's wasm-opt.
 if [ ! -f node_modules/.package-lock.json ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
   say "installing node packages (npm ci)"

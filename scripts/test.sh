@@ -16,6 +16,9 @@ cargo clippy -p jointlab-app --target wasm32-unknown-unknown --all-targets --loc
 step "native tests (cargo test --workspace)"
 cargo test --workspace --locked
 
+step "the protocol crate builds without std (as the firmware uses it)"
+cargo build -p jointlab-protocol --no-default-features --target wasm32-unknown-unknown --locked --quiet
+
 step "browser unit tests (wasm-bindgen-test in headless Chromium)"
 cargo test -p jointlab-app --target wasm32-unknown-unknown --locked
 
@@ -24,3 +27,6 @@ trunk build --release
 
 step "end-to-end tests (Playwright, headless Chromium)"
 node --test --test-concurrency=1 tests/e2e/
+
+step "fuzz the decoder and the Recording CSV reader (${FUZZ_SECONDS:=30} s each)"
+scripts/fuzz.sh "$FUZZ_SECONDS"

@@ -77,9 +77,9 @@ impl ClockFitter {
         }
         let x = sensor_ms - origin;
         let lag = host_ms - sensor_ms;
-        let window = (x / self.window_ms).floor();
+        let window = libm::floor(x / self.window_ms);
         match self.minima.last_mut() {
-            Some(last) if (last.0 / self.window_ms).floor() == window => {
+            Some(last) if libm::floor(last.0 / self.window_ms) == window => {
                 if lag < last.1 {
                     *last = (x, lag);
                 }

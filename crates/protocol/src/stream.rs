@@ -137,7 +137,7 @@ impl StreamTracker {
         };
         let mut delta = i64::from(timestamp_ms.wrapping_sub(last_raw));
         if let (Some(now), Some(before)) = (host_ms, self.last_host_ms) {
-            let wraps = ((now - before - delta as f64) / 65536.0).round();
+            let wraps = libm::round((now - before - delta as f64) / 65536.0);
             if (1.0..1e6).contains(&wraps) {
                 delta += wraps as i64 * 65536;
             }
