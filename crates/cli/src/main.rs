@@ -4,6 +4,7 @@
 
 mod input;
 mod inspect;
+mod simulate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -20,12 +21,15 @@ struct Cli {
 enum Command {
     /// Per-sensor stream statistics: packets, loss, bursts, duplicates, rate, jitter.
     Inspect(inspect::Args),
+    /// Simulated sensors on the thesis's rigs or a moving wrist: a recording and its truth.
+    Simulate(simulate::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Inspect(args) => inspect::run(&args),
+        Command::Simulate(args) => simulate::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
