@@ -2,6 +2,8 @@
 //! (`contracts.md` section 4). Each subcommand is a thin adapter from files
 //! to the pure crates; errors are one line on standard error, exit code 1.
 
+mod angles;
+mod bench;
 mod input;
 mod inspect;
 mod simulate;
@@ -19,16 +21,23 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Wrist flexion and deviation from a recording: `time_s,flexion_deg,deviation_deg`.
+    Angles(angles::Args),
     /// Per-sensor stream statistics: packets, loss, bursts, duplicates, rate, jitter.
     Inspect(inspect::Args),
     /// Simulated sensors on the thesis's rigs or a moving wrist: a recording and its truth.
     Simulate(simulate::Args),
+    /// Benchmarks (accuracy of every method against a ground truth).
+    #[command(subcommand)]
+    Bench(bench::Bench),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Angles(args) => angles::run(&args),
         Command::Inspect(args) => inspect::run(&args),
+        Command::Bench(bench) => bench::run(&bench),
         Command::Simulate(args) => simulate::run(&args),
     };
     match result {

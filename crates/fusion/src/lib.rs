@@ -1,6 +1,26 @@
 //! # jointlab-fusion
 //!
 //! Turns two sensors' raw readings into the wrist's flexion/extension and
-//! deviation angles (`contracts.md` section 3). Pure: no I/O, no clocks.
-//! It will own the thesis's chapter 5 algorithm (`--method thesis`) and the
-//! project's best method (`--method best`).
+//! deviation angles, as `contracts.md` section 3 defines them. Pure: no I/O,
+//! no clocks; `no_std` with `alloc` and `libm`.
+//!
+//! | module | owns |
+//! | --- | --- |
+//! | [`input`] | a recording's two sensor streams, converted to units, roles assigned, clocks aligned |
+//! | [`output`] | the angle series every method produces |
+//! | [`thesis`] | the thesis's chapter 5 algorithm, one step per file (`--method thesis`) |
+//! | [`method`] | the method names the command line and the app offer |
+//! | [`evaluate`] | scoring against a ground truth (the accuracy benchmark) |
+#![no_std]
+#![forbid(unsafe_code)]
+extern crate alloc;
+
+pub mod evaluate;
+pub mod input;
+pub mod method;
+pub mod output;
+pub mod thesis;
+
+pub use input::{Roles, SensorSeries, TwoSensorInput};
+pub use method::{Calibration, Method};
+pub use output::{AngleSample, AngleSeries};

@@ -62,7 +62,7 @@ pub static SCENARIOS: &[Scenario] = &[
     Scenario { name: "free-wrist", description: "free activity like a cerebral palsy assessment: flexion/extension, deviation, pronation/supination, elbow and shoulder motion, fast shaking; aligned sensors, still start", build: |seed| free_wrist(seed, FreeWrist::ALIGNED) },
     Scenario { name: "free-wrist-misplaced", description: "free-wrist with both sensors misplaced by up to 15 deg", build: |seed| free_wrist(seed, FreeWrist::MISPLACED) },
     Scenario { name: "free-wrist-poor-moving", description: "free-wrist with poor units, misplaced sensors, and no still start", build: |seed| free_wrist(seed, FreeWrist::POOR_MOVING) },
-    Scenario { name: "table-calibration", description: "both sensors flat on a table for 20 s (cases 1-2 deg apart): the thesis's E_table", build: table_calibration },
+    Scenario { name: "table-calibration", description: "both sensors flat on a table for 20 s: the thesis's E_table for the units of this seed", build: table_calibration },
     Scenario { name: "six-face", description: "the hand sensor placed on each of its six faces for 6 s; forearm sensor static", build: six_face },
     Scenario { name: "session-60min", description: "a 60-minute session of moderate wrist activity with rests, typical units", build: session_60min },
 ];
@@ -88,6 +88,10 @@ fn boxed<F: Fn(f64) -> BodyPoses + Send + Sync + 'static>(
 ) -> Box<dyn Motion> {
     Box::new(FnMotion { poses, duration_s })
 }
+
+/// How long rigs and people hold still at the start, s: the thesis's
+/// static-drift average needs at least 4 s (more than 3 windows of 100 samples).
+pub const STILL_START_S: f64 = 5.0;
 
 const HAND_ID: u8 = 11;
 const FOREARM_ID: u8 = 12;
@@ -137,7 +141,7 @@ fn flexion(deg: f64) -> DQuat {
 
 /// Random smooth deviation: a new target every 0.5 to 1.5 s, within ±`amplitude`.
 fn random_trajectory(rng: &mut SimRng, duration_s: f64, amplitude: f64, rate: f64) -> Trajectory {
-    let mut t = Trajectory::starting_at(0.0).hold(3.0);
+    let mut t = Trajectory::starting_at(0.0).hold(STILL_START_S);
     while t.duration_s() < duration_s {
         t = t
             .move_to(rng.uniform(-amplitude, amplitude), rate)
@@ -147,7 +151,7 @@ fn random_trajectory(rng: &mut SimRng, duration_s: f64, amplitude: f64, rate: f6
 }
 
 fn pan_tilt(seed: u64, pause_s: f64) -> Setup {
-    let mut tilt = Trajectory::starting_at(0.0).hold(3.0);
+    let mut tilt = Trajectory::starting_at(0.0).hold(STILL_START_S);
     for _ in 0..3 {
         for target in [90.0, 60.0, 30.0, 0.0, -30.0] {
             tilt = tilt.move_to(target, 90.0).hold(pause_s);
@@ -185,7 +189,7 @@ fn pan_tilt(seed: u64, pause_s: f64) -> Setup {
 }
 
 fn butterfly(seed: u64, speed_dps: f64) -> Setup {
-    let mut right = Trajectory::starting_at(0.0).hold(3.0);
+    let mut right = Trajectory::starting_at(0.0).hold(STILL_START_S);
     for step in 1..=8 {
         right = right
             .move_to(15.0 * f64::from(step), speed_dps)
@@ -200,16 +204,18 @@ fn butterfly(seed: u64, speed_dps: f64) -> Setup {
         let angle = right.at(t);
         BodyPoses {
             hand: Pose {
-                rotation: flexion(angle),
+                rotation: flexion(angle + 90.0),
                 position_m: DVec3::new(0.0, 0.1, 0.3),
             },
             forearm: Pose {
-                rotation: flexion(-angle),
+                rotation: flexion(-angle + 90.0),
                 position_m: DVec3::new(0.0, -0.1, 0.3),
             },
         }
     });
-    // Sensors 10 cm out along each arm.
+    // At zero both arms hang down with each sensor's x axis up, so a sensor's
+    // own x-z angle starts at 0 and stays inside ±180 deg up to the 120 deg
+    // steps (the thesis's figure 6.12 range). Sensors 10 cm out along each arm.
     let arm = at(DVec3::new(-0.1, 0.0, 0.0));
     Setup {
         name: if speed_dps > 100.0 {
@@ -227,7 +233,7 @@ fn butterfly(seed: u64, speed_dps: f64) -> Setup {
 pub const PRECISE_ANGLES_DEG: [f64; 3] = [29.98, 60.00, 94.84];
 
 fn precise(seed: u64) -> Setup {
-    let mut arm = Trajectory::starting_at(0.0).hold(3.0);
+    let mut arm = Trajectory::starting_at(0.0).hold(STILL_START_S);
     for angle in PRECISE_ANGLES_DEG {
         for _ in 0..5 {
             arm = arm
@@ -282,7 +288,7 @@ fn wrist_mounts() -> (Mount, Mount) {
 
 fn fixed_angle(seed: u64, angle_deg: f64) -> Setup {
     // Five wide up-and-down waves of the whole arm, about 3 s each.
-    let mut pitch = Trajectory::starting_at(0.0).hold(3.0);
+    let mut pitch = Trajectory::starting_at(0.0).hold(STILL_START_S);
     for _ in 0..5 {
         pitch = pitch.move_in(-40.0, 1.4).move_in(35.0, 1.6);
     }
@@ -298,7 +304,7 @@ fn fixed_angle(seed: u64, angle_deg: f64) -> Setup {
     let relative = flexion(angle_deg);
     let motion = boxed(duration, move |t| {
         let p = pitch.at(t);
-        let moving = (t - 3.0).clamp(0.0, 1.0);
+        let moving = (t - STILL_START_S).clamp(0.0, 1.0);
         let elbow = DVec3::new(0.3, 0.0, 1.0 + 0.05 * (p / 40.0));
         let forearm = forearm_pose(
             moving * sway.at(t),
@@ -427,7 +433,11 @@ fn human_motion(
 fn free_wrist(seed: u64, kind: FreeWrist) -> Setup {
     let duration = 120.0;
     let mut rng = SimRng::new(seed, 2);
-    let still_start = if kind.moving_start { 0.0 } else { 3.0 };
+    let still_start = if kind.moving_start {
+        0.0
+    } else {
+        STILL_START_S
+    };
     let poses = human_motion(&mut rng, duration, still_start, 1.0);
     let (mut hand, mut forearm) = wrist_mounts();
     if kind.misplaced {
@@ -453,13 +463,10 @@ fn free_wrist(seed: u64, kind: FreeWrist) -> Setup {
     }
 }
 
-/// The hand sensor's case offset on the table, deg (about y, then x).
-pub const TABLE_CASE_OFFSET_DEG: (f64, f64) = (1.6, -0.9);
-
 fn table_calibration(seed: u64) -> Setup {
-    let mut hand = at(DVec3::ZERO);
-    hand.rotation = DQuat::from_rotation_y(TABLE_CASE_OFFSET_DEG.0.to_radians())
-        * DQuat::from_rotation_x(TABLE_CASE_OFFSET_DEG.1.to_radians());
+    // Nominal mounts: what E_table captures is the two units' own errors
+    // (accelerometer offsets, scale and cross-axis), and these are the same
+    // units (same seed) as in every other scenario.
     let motion = boxed(20.0, |_| BodyPoses {
         hand: still(DVec3::ZERO),
         forearm: still(DVec3::new(0.12, 0.0, 0.0)),
@@ -469,7 +476,7 @@ fn table_calibration(seed: u64) -> Setup {
         motion,
         sensors: sensors(
             seed,
-            hand,
+            at(DVec3::ZERO),
             at(DVec3::ZERO),
             ImuModel::TYPICAL,
             LinkModel::TYPICAL,
@@ -551,7 +558,7 @@ fn activity_time(t_s: f64) -> f64 {
 fn session_60min(seed: u64) -> Setup {
     let duration = 3600.0;
     let mut rng = SimRng::new(seed, 2);
-    let active = human_motion(&mut rng, duration, 3.0, 0.6);
+    let active = human_motion(&mut rng, duration, STILL_START_S, 0.6);
     let motion = boxed(duration, move |t| active(activity_time(t)));
     let (hand, forearm) = wrist_mounts();
     Setup {

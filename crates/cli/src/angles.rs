@@ -1,0 +1,70 @@
+//! `jointlab angles RECORDING.csv [--method thesis|best] [--hand ID] [--forearm ID] [-o OUT.csv]`
+
+use crate::input::read_recording;
+use anyhow::{Context, Result};
+use jointlab_fusion::{AngleSeries, Method, Roles, TwoSensorInput};
+use jointlab_protocol::SensorId;
+use std::io::{BufWriter, Write};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// A Recording CSV (contracts.md section 2), optionally gzip-compressed.
+    recording: PathBuf,
+    /// `best` (default): the project's most accurate method; `thesis`: the thesis's chapter 5 algorithm.
+    #[arg(long, default_value = "best", value_parser = parse_method)]
+    method: Method,
+    /// The hand sensor's id (overrides the file's `hand=`).
+    #[arg(long, value_parser = parse_id)]
+    hand: Option<SensorId>,
+    /// The forearm sensor's id (overrides the file's `forearm=`).
+    #[arg(long, value_parser = parse_id)]
+    forearm: Option<SensorId>,
+    /// Output CSV (standard output when absent).
+    #[arg(short = 'o', long = "out")]
+    out: Option<PathBuf>,
+}
+
+pub fn parse_method(name: &str) -> Result<Method, String> {
+    Method::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+        format!("unknown method {name:?}; known: {}", names.join(", "))
+    })
+}
+
+pub fn parse_id(text: &str) -> Result<SensorId, String> {
+    SensorId::parse(text.as_bytes())
+        .ok_or_else(|| format!("{text:?} is not a two-digit sensor id such as 11"))
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let recording = read_recording(&args.recording)?;
+    let roles = Roles::resolve(&recording, args.hand, args.forearm)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", args.recording.display()))?;
+    let input = TwoSensorInput::from_recording(&recording, roles);
+    let series = args.method.run(&input);
+    match &args.out {
+        Some(path) => {
+            let file = std::fs::File::create(path)
+                .with_context(|| format!("{}: cannot create", path.display()))?;
+            write_csv(&series, BufWriter::new(file))
+                .with_context(|| format!("{}: cannot write", path.display()))
+        }
+        None => {
+            write_csv(&series, BufWriter::new(std::io::stdout().lock())).context("standard output")
+        }
+    }
+}
+
+/// `time_s,flexion_deg,deviation_deg`, ms resolution for time, 0.1 mdeg for angles.
+pub fn write_csv(series: &AngleSeries, mut out: impl Write) -> std::io::Result<()> {
+    writeln!(out, "time_s,flexion_deg,deviation_deg")?;
+    for s in &series.samples {
+        writeln!(
+            out,
+            "{:.3},{:.4},{:.4}",
+            s.time_s, s.flexion_deg, s.deviation_deg
+        )?;
+    }
+    out.flush()
+}

@@ -1,0 +1,198 @@
+//! `jointlab bench accuracy`: runs every method on the simulator's replicas
+//! of the thesis's chapter 6 experiments, the free-activity and misplacement
+//! scenarios, and the real recordings with an encoder gold standard (when
+//! the folder is present), and prints one table: method by scenario.
+
+use crate::input::read_recording;
+use anyhow::{Context, Result};
+use flate2::read::MultiGzDecoder;
+use jointlab_fusion::evaluate::{score, Scores, TruthSample};
+use jointlab_fusion::{Calibration, Method, Roles, TwoSensorInput};
+use jointlab_protocol::recording::Recording;
+use jointlab_sim::{Scenario, Simulator};
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Seed for the simulated scenarios.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Folder of real recordings (`NAME.rec.csv.gz` with `NAME.truth.csv.gz`); skipped when absent.
+    #[arg(long, default_value = "../shared/data/real")]
+    real: PathBuf,
+    /// Also print every plateau reading (the thesis's step tables).
+    #[arg(long)]
+    detail: bool,
+}
+
+/// The scenarios scored, with the shortest still stretch that counts as a plateau (s).
+const SCENARIOS: &[(&str, f64)] = &[
+    ("pan-tilt-250ms", 0.1),
+    ("pan-tilt-125ms", 0.08),
+    ("butterfly-slow", 0.3),
+    ("butterfly-fast", 0.3),
+    ("precise", 2.0),
+    ("fixed-angle-30", 5.0),
+    ("fixed-angle-60", 5.0),
+    ("fixed-angle-90", 5.0),
+    ("free-wrist", 0.0),
+    ("free-wrist-misplaced", 0.0),
+    ("free-wrist-poor-moving", 0.0),
+];
+
+struct Trial {
+    name: String,
+    recording: Recording,
+    truth: Vec<TruthSample>,
+    min_plateau_s: f64,
+    /// The thesis method's table calibration for these sensors, when known.
+    table_offset_deg: Option<f64>,
+}
+
+/// The thesis's E_table for the simulated units of `seed`: the mean flexion
+/// the thesis method reads with both sensors flat on a table (as the thesis
+/// did once per sensor set before its trials).
+fn simulated_table_offset(seed: u64) -> Result<f64> {
+    let scenario = Scenario::by_name("table-calibration").context("table-calibration scenario")?;
+    let out = Simulator::new(scenario, seed).run_to_end();
+    let roles = Roles::resolve(&out.recording, None, None)
+        .map_err(|e| anyhow::anyhow!("table-calibration: {e}"))?;
+    let series = Method::Thesis.run(&TwoSensorInput::from_recording(&out.recording, roles));
+    let n = series.samples.len().max(1) as f64;
+    Ok(series.samples.iter().map(|s| s.flexion_deg).sum::<f64>() / n)
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let table_offset_deg = simulated_table_offset(args.seed)?;
+    eprintln!("thesis method: E_table of the simulated units = {table_offset_deg:+.2} deg (table-calibration, seed {})", args.seed);
+    let mut trials = Vec::new();
+    for &(name, min_plateau_s) in SCENARIOS {
+        let scenario =
+            Scenario::by_name(name).context("a scenario the benchmark names is missing")?;
+        let out = Simulator::new(scenario, args.seed).run_to_end();
+        let truth = out
+            .truth
+            .iter()
+            .map(|t| TruthSample {
+                time_s: t.time_s,
+                flexion_deg: t.flexion_deg,
+            })
+            .collect();
+        trials.push(Trial {
+            name: name.to_owned(),
+            recording: out.recording,
+            truth,
+            min_plateau_s,
+            table_offset_deg: Some(table_offset_deg),
+        });
+    }
+    trials.extend(real_trials(&args.real)?);
+
+    println!("| scenario | method | RMSE | max | offset | RMSE offset-free | plateau mean | plateau max | plateaus |");
+    println!("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+    for trial in &trials {
+        let roles = Roles::resolve(&trial.recording, None, None)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", trial.name))?;
+        let input = TwoSensorInput::from_recording(&trial.recording, roles);
+        // The thesis method as published: with its table calibration. Best: none.
+        let runs = [
+            (
+                Method::Thesis,
+                Calibration {
+                    table_offset_deg: trial.table_offset_deg.unwrap_or(0.0),
+                    zero_offset_deg: 0.0,
+                },
+            ),
+            (Method::Best, Calibration::default()),
+        ];
+        for (method, calibration) in runs {
+            let series = method.run_calibrated(&input, &calibration);
+            let s = score(&series.samples, &trial.truth, trial.min_plateau_s);
+            print_row(&trial.name, method, &s);
+            if args.detail {
+                for p in &s.plateaus {
+                    println!("|  | plateau {:.1}-{:.1} s | set {:.2} | read {:.2} | err {:+.2} | | | | |", p.start_s, p.end_s, p.set_deg, p.reading_deg, p.reading_deg - p.set_deg);
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn print_row(name: &str, method: Method, s: &Scores) {
+    let plateau = |v: f64| {
+        if s.plateaus.is_empty() {
+            "-".to_owned()
+        } else {
+            format!("{v:.2}")
+        }
+    };
+    println!(
+        "| {name} | {} | {:.2} | {:.2} | {:+.2} | {:.2} | {} | {} | {} |",
+        method.name(),
+        s.rmse_deg,
+        s.max_error_deg,
+        s.median_offset_deg,
+        s.rmse_offset_free_deg,
+        plateau(s.plateau_mean_error_deg()),
+        plateau(s.plateau_max_error_deg()),
+        s.plateaus.len()
+    );
+}
+
+/// Real recordings in `dir`, each with its truth; none when `dir` is absent.
+fn real_trials(dir: &Path) -> Result<Vec<Trial>> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        eprintln!("note: {} not found: real recordings skipped", dir.display());
+        return Ok(Vec::new());
+    };
+    let mut names: Vec<String> = entries
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter_map(|f| f.strip_suffix(".rec.csv.gz").map(str::to_owned))
+        .collect();
+    names.sort();
+    let mut trials = Vec::new();
+    for name in names {
+        let recording = read_recording(&dir.join(format!("{name}.rec.csv.gz")))?;
+        let truth_path = dir.join(format!("{name}.truth.csv.gz"));
+        let mut text = String::new();
+        MultiGzDecoder::new(
+            std::fs::File::open(&truth_path)
+                .with_context(|| format!("{}: cannot open", truth_path.display()))?,
+        )
+        .read_to_string(&mut text)
+        .with_context(|| format!("{}: cannot read", truth_path.display()))?;
+        let truth = parse_truth(&text).with_context(|| truth_path.display().to_string())?;
+        trials.push(Trial {
+            name: format!("real {name}"),
+            recording,
+            truth,
+            min_plateau_s: 0.0,
+            table_offset_deg: None,
+        });
+    }
+    Ok(trials)
+}
+
+/// `time_s,flexion_deg,deviation_deg` lines after a header.
+pub fn parse_truth(text: &str) -> Result<Vec<TruthSample>> {
+    text.lines()
+        .enumerate()
+        .skip(1)
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(k, line)| {
+            let mut fields = line.split(',');
+            let mut next = || -> Result<f64> {
+                fields
+                    .next()
+                    .and_then(|f| f.trim().parse().ok())
+                    .with_context(|| format!("line {}: expected time_s,flexion_deg,...", k + 1))
+            };
+            Ok(TruthSample {
+                time_s: next()?,
+                flexion_deg: next()?,
+            })
+        })
+        .collect()
+}

@@ -1,0 +1,206 @@
+//! Scoring a method's output against a ground truth, as the accuracy
+//! benchmark reports it: RMSE, maximum error, RMSE with the median offset
+//! removed (real sensors are never mounted exactly parallel), and for step
+//! tests the readings on each plateau against its set angle (the thesis's
+//! tables 6.1, 6.2, 6.4 and 6.6).
+
+use crate::output::AngleSample;
+use alloc::vec::Vec;
+
+/// One truth sample on the contract's time base.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TruthSample {
+    pub time_s: f64,
+    pub flexion_deg: f64,
+}
+
+/// A plateau: the truth held still at `set_deg` from `start_s` to `end_s`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plateau {
+    pub start_s: f64,
+    pub end_s: f64,
+    pub set_deg: f64,
+    /// The method's mean over the plateau's middle half.
+    pub reading_deg: f64,
+}
+
+/// The scores of one method on one trial (degrees).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Scores {
+    /// Output samples matched to a truth sample.
+    pub matched: usize,
+    pub rmse_deg: f64,
+    pub max_error_deg: f64,
+    /// The median of (output - truth).
+    pub median_offset_deg: f64,
+    pub rmse_offset_free_deg: f64,
+    pub plateaus: Vec<Plateau>,
+}
+
+impl Scores {
+    /// Mean of |reading - set| over the plateaus (0 when there are none).
+    pub fn plateau_mean_error_deg(&self) -> f64 {
+        if self.plateaus.is_empty() {
+            return 0.0;
+        }
+        self.plateaus
+            .iter()
+            .map(|p| (p.reading_deg - p.set_deg).abs())
+            .sum::<f64>()
+            / self.plateaus.len() as f64
+    }
+
+    pub fn plateau_max_error_deg(&self) -> f64 {
+        self.plateaus
+            .iter()
+            .map(|p| (p.reading_deg - p.set_deg).abs())
+            .fold(0.0, f64::max)
+    }
+}
+
+/// Scores `output` against `truth`, matching samples by time (to 0.5 ms).
+/// Plateaus are runs where the truth stays within 0.01 deg for at least
+/// `min_plateau_s` (0 disables them).
+pub fn score(output: &[AngleSample], truth: &[TruthSample], min_plateau_s: f64) -> Scores {
+    let mut errors = Vec::with_capacity(output.len());
+    let mut j = 0;
+    let mut pairs = Vec::with_capacity(output.len());
+    for o in output {
+        while j < truth.len() && truth[j].time_s < o.time_s - 5e-4 {
+            j += 1;
+        }
+        if j < truth.len() && (truth[j].time_s - o.time_s).abs() <= 5e-4 {
+            errors.push(o.flexion_deg - truth[j].flexion_deg);
+            pairs.push((o.time_s, o.flexion_deg));
+        }
+    }
+    let mut scores = Scores {
+        matched: errors.len(),
+        ..Scores::default()
+    };
+    if errors.is_empty() {
+        return scores;
+    }
+    let n = errors.len() as f64;
+    scores.rmse_deg = libm::sqrt(errors.iter().map(|e| e * e).sum::<f64>() / n);
+    scores.max_error_deg = errors.iter().map(|e| e.abs()).fold(0.0, f64::max);
+    let mut sorted = errors.clone();
+    sorted.sort_by(f64::total_cmp);
+    scores.median_offset_deg = sorted[sorted.len() / 2];
+    let m = scores.median_offset_deg;
+    scores.rmse_offset_free_deg =
+        libm::sqrt(errors.iter().map(|e| (e - m) * (e - m)).sum::<f64>() / n);
+    if min_plateau_s > 0.0 {
+        scores.plateaus = plateaus(truth, min_plateau_s)
+            .into_iter()
+            .filter_map(|(start_s, end_s, set_deg)| {
+                let quarter = (end_s - start_s) / 4.0;
+                let inside: Vec<f64> = pairs
+                    .iter()
+                    .filter(|(t, _)| *t >= start_s + quarter && *t <= end_s - quarter)
+                    .map(|(_, v)| *v)
+                    .collect();
+                (!inside.is_empty()).then(|| Plateau {
+                    start_s,
+                    end_s,
+                    set_deg,
+                    reading_deg: inside.iter().sum::<f64>() / inside.len() as f64,
+                })
+            })
+            .collect();
+    }
+    scores
+}
+
+/// Runs of a still truth, as (start s, end s, value).
+fn plateaus(truth: &[TruthSample], min_s: f64) -> Vec<(f64, f64, f64)> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for k in 1..=truth.len() {
+        let ends =
+            k == truth.len() || (truth[k].flexion_deg - truth[start].flexion_deg).abs() > 0.01;
+        if ends {
+            let (a, b) = (truth[start], truth[k - 1]);
+            if b.time_s - a.time_s >= min_s {
+                out.push((a.time_s, b.time_s, a.flexion_deg));
+            }
+            start = k;
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn series(values: &[(f64, f64)]) -> (Vec<AngleSample>, Vec<TruthSample>) {
+        let out = values
+            .iter()
+            .map(|&(t, v)| AngleSample {
+                time_s: t,
+                flexion_deg: v,
+                deviation_deg: 0.0,
+            })
+            .collect();
+        let truth = values
+            .iter()
+            .map(|&(t, _)| TruthSample {
+                time_s: t,
+                flexion_deg: 10.0,
+            })
+            .collect();
+        (out, truth)
+    }
+
+    #[test]
+    fn rmse_max_and_offset_free_by_hand() {
+        // Errors 1, 1, 1, 4: RMSE sqrt(19/4), max 4, median (upper) 1, offset-free sqrt(9/4) = 1.5.
+        let (out, truth) = series(&[(0.0, 11.0), (0.01, 11.0), (0.02, 11.0), (0.03, 14.0)]);
+        let s = score(&out, &truth, 0.0);
+        assert_eq!(s.matched, 4);
+        assert!((s.rmse_deg - (19.0f64 / 4.0).sqrt()).abs() < 1e-12);
+        assert_eq!(s.max_error_deg, 4.0);
+        assert_eq!(s.median_offset_deg, 1.0);
+        assert!((s.rmse_offset_free_deg - 1.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn plateau_readings_use_the_middle_half() {
+        let (out, truth) = series(&[
+            (0.0, 50.0),
+            (0.1, 11.0),
+            (0.2, 11.0),
+            (0.3, 12.0),
+            (0.4, 50.0),
+        ]);
+        let s = score(&out, &truth, 0.3);
+        assert_eq!(s.plateaus.len(), 1);
+        let p = s.plateaus[0];
+        assert_eq!((p.start_s, p.end_s, p.set_deg), (0.0, 0.4, 10.0));
+        // Middle half: 0.1..=0.3 -> mean of 11, 11, 12.
+        assert!((p.reading_deg - 34.0 / 3.0).abs() < 1e-12);
+        assert!((s.plateau_mean_error_deg() - 4.0 / 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn unmatched_times_are_skipped() {
+        let out = [AngleSample {
+            time_s: 5.0,
+            flexion_deg: 1.0,
+            deviation_deg: 0.0,
+        }];
+        assert_eq!(
+            score(
+                &out,
+                &[TruthSample {
+                    time_s: 0.0,
+                    flexion_deg: 0.0
+                }],
+                0.0
+            )
+            .matched,
+            0
+        );
+    }
+}

@@ -1,0 +1,57 @@
+//! The methods offered by name (`jointlab angles --method NAME`).
+
+use crate::input::TwoSensorInput;
+use crate::output::AngleSeries;
+use crate::thesis::{self, ThesisParams};
+
+/// Offsets from the guided calibrations, in the contract's sign (the
+/// flexion the method reads in the calibration pose).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Calibration {
+    /// Both sensors flat on a table: the thesis's `E_table`.
+    pub table_offset_deg: f64,
+    /// A defined zero position: the thesis's `E_placement`.
+    pub zero_offset_deg: f64,
+}
+
+/// A joint-angle method.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// The thesis's chapter 5 algorithm, faithfully.
+    Thesis,
+    /// The project's most accurate method. Until the quaternion method of
+    /// fusion (2) lands, that is the thesis's algorithm.
+    Best,
+}
+
+impl Method {
+    pub const ALL: [Method; 2] = [Method::Thesis, Method::Best];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Thesis => "thesis",
+            Method::Best => "best",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// Runs the method on a whole trial, uncalibrated.
+    pub fn run(self, input: &TwoSensorInput) -> AngleSeries {
+        self.run_calibrated(input, &Calibration::default())
+    }
+
+    /// Runs the method with stored calibration offsets.
+    pub fn run_calibrated(self, input: &TwoSensorInput, calibration: &Calibration) -> AngleSeries {
+        let params = ThesisParams {
+            table_offset_deg: calibration.table_offset_deg,
+            placement_offset_deg: calibration.zero_offset_deg,
+            ..ThesisParams::default()
+        };
+        match self {
+            Method::Thesis | Method::Best => thesis::run(input, &params),
+        }
+    }
+}
