@@ -17,6 +17,9 @@ pub struct Args {
     /// Seed: the same seed gives the same bytes.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Stop after this many seconds (default: the scenario's full length).
+    #[arg(long)]
+    duration: Option<f64>,
     /// Output folder (created if missing).
     #[arg(short = 'o', long = "out", default_value = ".")]
     out: PathBuf,
@@ -36,7 +39,7 @@ pub fn run(args: &Args) -> Result<()> {
     };
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("{}: cannot create", args.out.display()))?;
-    let output = Simulator::new(scenario, args.seed).run_to_end();
+    let output = Simulator::new(scenario, args.seed).run_to(args.duration.unwrap_or(f64::INFINITY));
     let recording = args.out.join(format!("{name}.rec.csv"));
     let truth = args.out.join(format!("{name}.truth.csv"));
     std::fs::write(&recording, &output.recording_csv)

@@ -1,7 +1,6 @@
 //! Decode throughput in headless Chromium:
 //! `cargo bench -p jointlab-protocol --target wasm32-unknown-unknown --bench decode_wasm`.
 //! Same input as the native `decode` bench.
-#![cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
 
 #[cfg(target_arch = "wasm32")]
 mod common;
@@ -35,6 +34,3 @@ mod browser {
         });
     }
 }
-
-#[cfg(not(target_arch = "wasm32"))]
-fn main() {}

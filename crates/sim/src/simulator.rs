@@ -168,9 +168,14 @@ impl Simulator {
     }
 
     /// Runs the whole scenario: the Recording (as the app would store it) and the truth.
-    pub fn run_to_end(mut self) -> Output {
+    pub fn run_to_end(self) -> Output {
+        self.run_to(f64::INFINITY)
+    }
+
+    /// Runs the scenario up to `end_s` of true time (or its end) and returns that trial.
+    pub fn run_to(mut self, end_s: f64) -> Output {
         let mut lines = Vec::new();
-        self.run_until(f64::INFINITY, |l| lines.push(l));
+        self.run_until(end_s, |l| lines.push(l));
         lines.extend(self.pending.drain(..));
         let mut metadata = Metadata::default();
         let s = self.setup.sensors[0].imu.scale;

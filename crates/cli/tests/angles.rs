@@ -1,0 +1,137 @@
+//! `jointlab angles`, run as the real binary on simulated recordings.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn jointlab(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_jointlab"))
+        .args(args)
+        .output()
+        .expect("the jointlab binary runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("jointlab-angles-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn simulate(scenario: &str, dir: &Path) -> PathBuf {
+    let out = jointlab(&[
+        "simulate",
+        "--scenario",
+        scenario,
+        "--seed",
+        "1",
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    dir.join(format!("{scenario}.rec.csv"))
+}
+
+fn rows(csv: &str) -> Vec<Vec<f64>> {
+    csv.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|f| f.parse().unwrap()).collect())
+        .collect()
+}
+
+#[test]
+fn one_row_per_received_hand_sample_in_time_order_from_zero() {
+    let dir = temp_dir("rows");
+    let recording = simulate("fixed-angle-60", &dir);
+    let out = jointlab(&["angles", recording.to_str().unwrap(), "--method", "thesis"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(
+        text.lines().next(),
+        Some("time_s,flexion_deg,deviation_deg")
+    );
+    let rows = rows(&text);
+    let parsed =
+        jointlab_protocol::recording::Recording::parse(&std::fs::read(&recording).unwrap())
+            .unwrap();
+    let hand_rows = parsed
+        .rows
+        .iter()
+        .filter(|r| r.packet.id.number() == 11)
+        .count();
+    assert_eq!(rows.len(), hand_rows);
+    assert_eq!(rows[0][0], 0.0);
+    assert!(rows.windows(2).all(|w| w[1][0] >= w[0][0]));
+    // The wrist is locked at 60 deg of flexion: the mean reads about that (positive = flexion).
+    let mean = rows.iter().map(|r| r[1]).sum::<f64>() / rows.len() as f64;
+    assert!((mean - 60.0).abs() < 2.0, "{mean}");
+}
+
+#[test]
+fn writes_to_a_file_and_best_is_the_default() {
+    let dir = temp_dir("file");
+    let recording = simulate("precise", &dir);
+    let out_path = dir.join("angles.csv");
+    let out = jointlab(&[
+        "angles",
+        recording.to_str().unwrap(),
+        "-o",
+        out_path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    assert!(out.stdout.is_empty());
+    let text = std::fs::read_to_string(&out_path).unwrap();
+    assert!(rows(&text).len() > 10_000);
+}
+
+#[test]
+fn roles_can_be_swapped_and_bad_input_fails_with_a_clear_line() {
+    let dir = temp_dir("roles");
+    let recording = simulate("fixed-angle-30", &dir);
+    let path = recording.to_str().unwrap();
+    let swapped = jointlab(&[
+        "angles",
+        path,
+        "--hand",
+        "12",
+        "--forearm",
+        "11",
+        "--method",
+        "thesis",
+    ]);
+    assert!(swapped.status.success());
+    let rows = rows(&String::from_utf8(swapped.stdout).unwrap());
+    let mean = rows.iter().map(|r| r[1]).sum::<f64>() / rows.len() as f64;
+    assert!(
+        (mean + 30.0).abs() < 2.0,
+        "swapped roles read extension: {mean}"
+    );
+
+    let missing = jointlab(&["angles", path, "--hand", "33"]);
+    assert_eq!(missing.status.code(), Some(1));
+    let err = String::from_utf8(missing.stderr).unwrap();
+    assert!(
+        err.contains("fixed-angle-30.rec.csv") && err.contains("hand sensor 33 has no data"),
+        "{err}"
+    );
+
+    let bad_method = jointlab(&["angles", path, "--method", "magic"]);
+    assert_ne!(bad_method.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&bad_method.stderr).contains("unknown method \"magic\""));
+
+    let one_sensor = dir.join("one.csv");
+    std::fs::write(
+        &one_sensor,
+        "11,0,0,0,16384,0,0,0,0,0,0\n11,10,0,0,16384,0,0,0,0,0,0\n",
+    )
+    .unwrap();
+    let out = jointlab(&["angles", one_sensor.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("two sensors are needed, found only 11"));
+}

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The project's speed and accuracy benchmarks (not part of scripts/test.sh).
+#   scripts/bench.sh            all of them
+# Figures go to standard output; the README quotes them.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/env.sh
+
+echo "== accuracy (jointlab bench accuracy)"
+cargo run --release --quiet -p jointlab-cli -- bench accuracy
+
+echo "== jointlab angles on a 10-minute two-sensor recording (wall time, 5 runs)"
+work=$(mktemp -d)
+cargo run --release --quiet -p jointlab-cli -- simulate --scenario session-60min --duration 600 -o "$work"
+for method in thesis best; do
+  for _ in 1 2 3 4 5; do
+    /usr/bin/time -f "$method: %e s, %M KiB max RSS" target/release/jointlab angles "$work/session-60min.rec.csv" --method "$method" -o "$work/out.csv"
+  done
+done
+rm -rf "$work"
+
+echo "== criterion: decode throughput, fusion core"
+cargo bench -p jointlab-protocol --bench decode -- --warm-up-time 1 --measurement-time 5
+cargo bench -p jointlab-fusion --bench thesis -- --warm-up-time 1 --measurement-time 5
+
+echo "== decode throughput in headless Chromium (wasm)"
+cargo bench -p jointlab-protocol --target wasm32-unknown-unknown --bench decode_wasm
