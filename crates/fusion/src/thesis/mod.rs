@@ -29,6 +29,7 @@ pub mod drift;
 pub mod interpolate;
 pub mod projection;
 pub mod savgol;
+pub mod streaming;
 
 use crate::input::{SensorSeries, TwoSensorInput};
 use crate::output::{AngleSample, AngleSeries};
@@ -156,5 +157,54 @@ mod tests {
         };
         // The hand's plane angle fell 30 deg below the forearm's: 30 deg of flexion, less 1 deg of offsets.
         assert_eq!(final_angle(60.0, 90.0, &params), 29.0);
+    }
+}
+
+#[cfg(test)]
+mod streaming_tests {
+    use super::streaming::{StreamSample, ThesisStream};
+    use super::*;
+    use crate::input::SensorSeries;
+    use alloc::vec::Vec;
+
+    /// A synthetic trial: still for 5 s, then both sensors swing about y.
+    fn series(phase: f64, offset_ms: f64) -> SensorSeries {
+        let mut s = SensorSeries::default();
+        for k in 0..1500 {
+            let t = k as f64 * 10.0;
+            let angle = if t < 5000.0 { 0.0 } else { 40.0 * libm::sin((t - 5000.0) / 700.0 + phase) };
+            let rate = if t < 5000.0 { 0.0 } else { 40.0 / 0.7 * libm::cos((t - 5000.0) / 700.0 + phase) };
+            let a = (90.0 + angle).to_radians();
+            s.timestamp_ms.push(k as i64 * 10);
+            s.aligned_ms.push(t + offset_ms);
+            s.accel_g.push([libm::cos(a), 0.01, libm::sin(a)]);
+            s.gyro_dps.push([0.1, rate + 0.7, -0.2]);
+        }
+        s
+    }
+
+    #[test]
+    fn streaming_equals_offline_after_the_drift_windows() {
+        let input = TwoSensorInput { hand: series(0.0, 0.0), forearm: series(1.0, 3.0), scale: Default::default() };
+        let offline = run(&input, &ThesisParams::default());
+        let mut stream = ThesisStream::new(ThesisParams::default());
+        let mut live = Vec::new();
+        let times: Vec<f64> = input.hand_time_s().collect();
+        let sample = |s: &SensorSeries, k: usize| StreamSample {
+            own_ms: s.timestamp_ms[k] as f64,
+            aligned_ms: s.aligned_ms[k],
+            accel_g: s.accel_g[k],
+            gyro_dps: s.gyro_dps[k],
+        };
+        for k in 0..input.hand.len() {
+            stream.push_hand(sample(&input.hand, k), times[k], &mut |a| live.push(a));
+            stream.push_forearm(sample(&input.forearm, k), &mut |a| live.push(a));
+        }
+        stream.flush(&mut |a| live.push(a));
+        assert_eq!(live.len(), offline.samples.len());
+        for (l, o) in live.iter().zip(&offline.samples).skip(600) {
+            assert_eq!(l.time_s, o.time_s);
+            assert!((l.flexion_deg - o.flexion_deg).abs() < 1e-6, "{} vs {} at {}", l.flexion_deg, o.flexion_deg, l.time_s);
+        }
     }
 }
