@@ -22,8 +22,9 @@ cargo build -p jointlab-protocol --no-default-features --target wasm32-unknown-u
 step "browser unit tests (wasm-bindgen-test in headless Chromium)"
 cargo test -p jointlab-app --target wasm32-unknown-unknown --locked
 
-step "release build (trunk, wasm-opt)"
+step "release builds (the app with trunk and wasm-opt; the jointlab command the browser tests compare with)"
 trunk build --release
+cargo build --release -p jointlab-cli --locked
 
 step "end-to-end tests (Playwright, headless Chromium)"
 node --test --test-concurrency=1 tests/e2e/

@@ -1,6 +1,7 @@
 //! The app shell: header, navigation, and the current page.
 
 use crate::components::{AboutPanel, NavBar, Page};
+use crate::live::controller::LiveController;
 use crate::pages::{
     live::LivePage, patients::PatientsPage, settings::SettingsPage, trials::TrialsPage,
 };
@@ -8,6 +9,8 @@ use leptos::prelude::*;
 
 #[component]
 pub fn App() -> impl IntoView {
+    // The live connection lives as long as the app, whichever page is shown.
+    provide_context(LiveController::start());
     let (page, set_page) = signal(Page::Live);
     view! {
         <header class="app-header">

@@ -10,6 +10,7 @@
 pub mod app;
 pub mod build_info;
 pub mod components;
+pub mod live;
 pub mod pages;
 
 pub use app::App;

@@ -1,13 +1,56 @@
-//! The Live page (a placeholder until its issue lands).
+//! The Live page: connect to the receiver (or start the demo), watch each
+//! sensor's status and the wrist angle in real time.
 
+use crate::components::{AnglePlot, SensorPanel};
+use crate::live::controller::{LiveController, Source};
 use leptos::prelude::*;
 
 #[component]
 pub fn LivePage() -> impl IntoView {
+    let controller = expect_context::<LiveController>();
+    let (show_all, set_show_all) = signal(false);
+    let snapshot = controller.snapshot;
+    let latest = move || snapshot.with(|s| s.latest);
+    let malformed = move || snapshot.with(|s| s.malformed.total());
     view! {
         <section class="panel" data-testid="page-live">
             <h2>"Live"</h2>
-            <p>"Connect the receiver dongle or start the demo to see the sensors and the wrist angle."</p>
+            <div class="toolbar">
+                <button type="button" data-testid="connect" on:click=move |_| controller.connect(show_all.get_untracked())>
+                    "Connect receiver"
+                </button>
+                <label class="inline">
+                    <input type="checkbox" data-testid="show-all-devices" prop:checked=show_all on:change=move |e| set_show_all.set(event_target_checked(&e)) />
+                    " Show all devices"
+                </label>
+                <button type="button" data-testid="demo" on:click=move |_| {
+                    if controller.source.get_untracked() == Source::Demo { controller.stop_demo() } else { controller.start_demo() }
+                }>
+                    {move || if controller.source.get() == Source::Demo { "Stop demo" } else { "Start demo" }}
+                </button>
+                <button type="button" data-testid="disconnect" disabled=move || controller.source.get() != Source::Serial on:click=move |_| controller.disconnect()>
+                    "Disconnect"
+                </button>
+            </div>
+            <p class="message" data-testid="connection-message" role="status" aria-live="polite">
+                {move || controller.message.get().unwrap_or_default()}
+            </p>
+            <div class="live-readout">
+                <span class="live-label">"Flexion"</span>
+                <span
+                    class="live-angle"
+                    data-testid="live-angle"
+                    data-time-s=move || latest().map(|a| format!("{:.3}", a.time_s)).unwrap_or_default()
+                >
+                    {move || latest().map_or("--".to_owned(), |a| format!("{:.1}°", a.flexion_deg))}
+                </span>
+                <span class="muted">"(positive: flexion, negative: extension)"</span>
+            </div>
+            <AnglePlot snapshot />
+            <SensorPanel controller />
+            <p class="muted" data-testid="malformed-count">
+                {move || format!("Malformed lines skipped: {}", malformed())}
+            </p>
         </section>
     }
 }

@@ -172,8 +172,16 @@ mod streaming_tests {
         let mut s = SensorSeries::default();
         for k in 0..1500 {
             let t = k as f64 * 10.0;
-            let angle = if t < 5000.0 { 0.0 } else { 40.0 * libm::sin((t - 5000.0) / 700.0 + phase) };
-            let rate = if t < 5000.0 { 0.0 } else { 40.0 / 0.7 * libm::cos((t - 5000.0) / 700.0 + phase) };
+            let angle = if t < 5000.0 {
+                0.0
+            } else {
+                40.0 * libm::sin((t - 5000.0) / 700.0 + phase)
+            };
+            let rate = if t < 5000.0 {
+                0.0
+            } else {
+                40.0 / 0.7 * libm::cos((t - 5000.0) / 700.0 + phase)
+            };
             let a = (90.0 + angle).to_radians();
             s.timestamp_ms.push(k as i64 * 10);
             s.aligned_ms.push(t + offset_ms);
@@ -185,7 +193,11 @@ mod streaming_tests {
 
     #[test]
     fn streaming_equals_offline_after_the_drift_windows() {
-        let input = TwoSensorInput { hand: series(0.0, 0.0), forearm: series(1.0, 3.0), scale: Default::default() };
+        let input = TwoSensorInput {
+            hand: series(0.0, 0.0),
+            forearm: series(1.0, 3.0),
+            scale: Default::default(),
+        };
         let offline = run(&input, &ThesisParams::default());
         let mut stream = ThesisStream::new(ThesisParams::default());
         let mut live = Vec::new();
@@ -196,15 +208,21 @@ mod streaming_tests {
             accel_g: s.accel_g[k],
             gyro_dps: s.gyro_dps[k],
         };
-        for k in 0..input.hand.len() {
-            stream.push_hand(sample(&input.hand, k), times[k], &mut |a| live.push(a));
+        for (k, &time_s) in times.iter().enumerate() {
+            stream.push_hand(sample(&input.hand, k), time_s, &mut |a| live.push(a));
             stream.push_forearm(sample(&input.forearm, k), &mut |a| live.push(a));
         }
         stream.flush(&mut |a| live.push(a));
         assert_eq!(live.len(), offline.samples.len());
         for (l, o) in live.iter().zip(&offline.samples).skip(600) {
             assert_eq!(l.time_s, o.time_s);
-            assert!((l.flexion_deg - o.flexion_deg).abs() < 1e-6, "{} vs {} at {}", l.flexion_deg, o.flexion_deg, l.time_s);
+            assert!(
+                (l.flexion_deg - o.flexion_deg).abs() < 1e-6,
+                "{} vs {} at {}",
+                l.flexion_deg,
+                o.flexion_deg,
+                l.time_s
+            );
         }
     }
 }

@@ -104,7 +104,9 @@ impl SensorFilter {
     pub fn flush(&mut self) -> [Option<PlaneSample>; 2] {
         let mut out = [None, None];
         for slot in &mut out {
-            let Some(&last) = self.window.back() else { break };
+            let Some(&last) = self.window.back() else {
+                break;
+            };
             if self.window.len() < 5 {
                 break;
             }
@@ -167,7 +169,13 @@ impl SensorFilter {
         let mut plane_z = -libm::atan2(y, x).to_degrees();
         let threshold = self.params.sign_flip_threshold_deg;
         let next = match self.state {
-            None => FilterState { own_ms: centre.own_ms, plane_y, plane_z, sigma_y: plane_y, sigma_z: plane_z },
+            None => FilterState {
+                own_ms: centre.own_ms,
+                plane_y,
+                plane_z,
+                sigma_y: plane_y,
+                sigma_z: plane_z,
+            },
             Some(s) => {
                 if (plane_y - s.plane_y).abs() > threshold {
                     plane_y = -plane_y;
@@ -183,7 +191,11 @@ impl SensorFilter {
                     if increment.abs() > discrepancy {
                         plane
                     } else {
-                        let h = if discrepancy > 0.0 { 0.95 + 0.05 * increment.abs() / discrepancy } else { 0.95 };
+                        let h = if discrepancy > 0.0 {
+                            0.95 + 0.05 * increment.abs() / discrepancy
+                        } else {
+                            0.95
+                        };
                         h * (sigma + increment) + (1.0 - h) * plane
                     }
                 };
@@ -197,7 +209,12 @@ impl SensorFilter {
             }
         };
         self.state = Some(next);
-        PlaneSample { aligned_ms: centre.aligned_ms, time_s, about_y_deg: next.sigma_y, about_z_deg: next.sigma_z }
+        PlaneSample {
+            aligned_ms: centre.aligned_ms,
+            time_s,
+            about_y_deg: next.sigma_y,
+            about_z_deg: next.sigma_z,
+        }
     }
 }
 
@@ -232,7 +249,12 @@ impl ThesisStream {
     }
 
     /// A hand sample; `time_s` is its output time.
-    pub fn push_hand(&mut self, sample: StreamSample, time_s: f64, out: &mut impl FnMut(AngleSample)) {
+    pub fn push_hand(
+        &mut self,
+        sample: StreamSample,
+        time_s: f64,
+        out: &mut impl FnMut(AngleSample),
+    ) {
         if let Some(p) = self.hand.push(sample, time_s) {
             self.waiting.push_back(p);
             self.release(out);
@@ -256,7 +278,12 @@ impl ThesisStream {
         }
         self.release(out);
         while let Some(h) = self.waiting.pop_front() {
-            let forearm = self.forearm_recent.back().map_or((h.about_y_deg, h.about_z_deg), |f| (f.about_y_deg, f.about_z_deg));
+            let forearm = self
+                .forearm_recent
+                .back()
+                .map_or((h.about_y_deg, h.about_z_deg), |f| {
+                    (f.about_y_deg, f.about_z_deg)
+                });
             out(self.combine(&h, forearm));
         }
     }
@@ -278,7 +305,10 @@ impl ThesisStream {
                 return;
             };
             // The first forearm sample at or after the hand time: the "closest next point".
-            let next = self.forearm_recent.iter().position(|f| f.aligned_ms >= h.aligned_ms);
+            let next = self
+                .forearm_recent
+                .iter()
+                .position(|f| f.aligned_ms >= h.aligned_ms);
             let forearm = match next {
                 Some(0) => {
                     // Before the first forearm sample: its value holds (as offline).
@@ -287,12 +317,21 @@ impl ThesisStream {
                 }
                 Some(j) => {
                     let (a, b) = (self.forearm_recent[j - 1], self.forearm_recent[j]);
-                    let f = if b.aligned_ms > a.aligned_ms { (h.aligned_ms - a.aligned_ms) / (b.aligned_ms - a.aligned_ms) } else { 1.0 };
+                    let f = if b.aligned_ms > a.aligned_ms {
+                        (h.aligned_ms - a.aligned_ms) / (b.aligned_ms - a.aligned_ms)
+                    } else {
+                        1.0
+                    };
                     // Later hand samples never need what lies before `a`.
                     self.forearm_recent.drain(..j - 1);
-                    (a.about_y_deg + f * (b.about_y_deg - a.about_y_deg), a.about_z_deg + f * (b.about_z_deg - a.about_z_deg))
+                    (
+                        a.about_y_deg + f * (b.about_y_deg - a.about_y_deg),
+                        a.about_z_deg + f * (b.about_z_deg - a.about_z_deg),
+                    )
                 }
-                None if self.waiting.len() > MAX_WAITING => (latest.about_y_deg, latest.about_z_deg),
+                None if self.waiting.len() > MAX_WAITING => {
+                    (latest.about_y_deg, latest.about_z_deg)
+                }
                 None => return,
             };
             self.waiting.pop_front();
@@ -301,7 +340,11 @@ impl ThesisStream {
     }
 
     fn combine(&self, hand: &PlaneSample, forearm: (f64, f64)) -> AngleSample {
-        let no_offsets = ThesisParams { table_offset_deg: 0.0, placement_offset_deg: 0.0, ..self.params };
+        let no_offsets = ThesisParams {
+            table_offset_deg: 0.0,
+            placement_offset_deg: 0.0,
+            ..self.params
+        };
         AngleSample {
             time_s: hand.time_s,
             flexion_deg: super::final_angle(hand.about_y_deg, forearm.0, &self.params),

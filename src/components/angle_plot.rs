@@ -1,0 +1,73 @@
+//! The live plot: the wrist flexion and each sensor's own angle over the
+//! last seconds, drawn with plotters on a canvas.
+
+use crate::live::LiveSnapshot;
+use leptos::html::Canvas;
+use leptos::prelude::*;
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+
+#[component]
+pub fn AnglePlot(snapshot: RwSignal<LiveSnapshot>) -> impl IntoView {
+    let canvas = NodeRef::<Canvas>::new();
+    Effect::new(move |_| {
+        let Some(canvas) = canvas.get() else { return };
+        snapshot.with(|s| draw(&canvas, s));
+    });
+    view! {
+        <canvas node_ref=canvas class="angle-plot" width="900" height="320" aria-label="Flexion and each sensor's own angle over the last 20 seconds"></canvas>
+    }
+}
+
+/// (time s, angle deg).
+type Point = (f64, f64);
+
+fn draw(canvas: &web_sys::HtmlCanvasElement, s: &LiveSnapshot) {
+    let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) else {
+        return;
+    };
+    let root = backend.into_drawing_area();
+    let _ = root.fill(&WHITE);
+    let end = s.flexion.last().map_or(20.0, |p| p.0).max(20.0);
+    let (lo, hi) = s
+        .flexion
+        .iter()
+        .chain(s.own_angles.iter().flatten())
+        .fold((-90.0f64, 90.0f64), |(lo, hi), p| {
+            (lo.min(p.1), hi.max(p.1))
+        });
+    let Ok(mut chart) = ChartBuilder::on(&root)
+        .margin(8)
+        .x_label_area_size(28)
+        .y_label_area_size(44)
+        .build_cartesian_2d((end - 20.0)..end, (lo - 5.0)..(hi + 5.0))
+    else {
+        return;
+    };
+    let _ = chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc("degrees")
+        .draw();
+    let series: [(&[Point], RGBColor, &str); 3] = [
+        (&s.own_angles[0], RGBColor(150, 150, 150), "hand sensor"),
+        (&s.own_angles[1], RGBColor(200, 120, 40), "forearm sensor"),
+        (&s.flexion, RGBColor(11, 92, 173), "flexion"),
+    ];
+    for (points, colour, label) in series {
+        if let Ok(drawn) = chart.draw_series(LineSeries::new(
+            points.iter().copied(),
+            colour.stroke_width(2),
+        )) {
+            drawn
+                .label(label)
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], colour));
+        }
+    }
+    let _ = chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw();
+    let _ = root.present();
+}

@@ -1,0 +1,70 @@
+//! The sensor panel: one card per sensor with its status light (text and
+//! shape as well as colour), role, rate, loss, last seen and battery.
+
+use crate::live::controller::LiveController;
+use crate::live::LinkState;
+use jointlab_fusion::Roles;
+use jointlab_protocol::SensorId;
+use leptos::prelude::*;
+
+#[component]
+pub fn SensorPanel(controller: LiveController) -> impl IntoView {
+    let snapshot = controller.snapshot;
+    let ids = move || snapshot.with(|s| s.sensors.iter().map(|v| v.id).collect::<Vec<_>>());
+    view! {
+        <section class="sensor-panel" aria-label="Sensors">
+            <Show when=move || !ids().is_empty() fallback=|| view! { <p class="muted">"No sensor yet."</p> }>
+                <For each=ids key=|id| *id let:id>
+                    <SensorCard id controller />
+                </For>
+            </Show>
+        </section>
+    }
+}
+
+#[component]
+fn SensorCard(id: SensorId, controller: LiveController) -> impl IntoView {
+    let snapshot = controller.snapshot;
+    let view_of = move || snapshot.with(|s| s.sensor(id).cloned());
+    let state = move || view_of().map_or(LinkState::Offline, |v| v.state);
+    let flash = move || view_of().is_some_and(|v| v.flash);
+    let role = move || view_of().and_then(|v| v.role).unwrap_or("unassigned");
+    let make_hand = move |_| {
+        let forearm =
+            snapshot.with_untracked(|s| s.sensors.iter().map(|v| v.id).find(|&other| other != id));
+        if let Some(forearm) = forearm {
+            controller.set_roles(Some(Roles { hand: id, forearm }));
+        }
+    };
+    view! {
+        <article class="sensor-card">
+            <div
+                class=move || format!("light {} {}", state().as_str(), if flash() { "flash" } else { "" })
+                data-testid=format!("sensor-status-{id}")
+                data-state=move || state().as_str()
+                role="img"
+                aria-label=move || format!("sensor {id}: {}", state().label())
+            >
+                <span class="light-shape" aria-hidden="true">{move || match state() {
+                    LinkState::Online => "●",
+                    LinkState::Stale => "◐",
+                    LinkState::Offline => "○",
+                }}</span>
+                <span class="light-text">{move || state().label()}</span>
+            </div>
+            <h3>"Sensor " {id.to_string()}</h3>
+            <p class="role">"Role: " <strong>{role}</strong></p>
+            <dl class="stats">
+                <dt>"Rate"</dt>
+                <dd>{move || view_of().map(|v| format!("{:.1} Hz", v.rate_hz)).unwrap_or_default()}</dd>
+                <dt>"Loss"</dt>
+                <dd>{move || view_of().map(|v| format!("{:.1} %", v.loss_percent)).unwrap_or_default()}</dd>
+                <dt>"Last seen"</dt>
+                <dd>{move || view_of().map(|v| format!("{:.1} s ago", v.since_last_ms / 1000.0)).unwrap_or_default()}</dd>
+                <dt>"Battery"</dt>
+                <dd>{move || view_of().and_then(|v| v.battery_percent).map_or("unknown".to_owned(), |b| format!("{b} %"))}</dd>
+            </dl>
+            <button type="button" class="small" on:click=make_hand>"Make this the hand"</button>
+        </article>
+    }
+}

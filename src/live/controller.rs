@@ -1,0 +1,193 @@
+//! Glue between the page and the live machinery: owns the session, the
+//! demo source and the serial connection, and refreshes the snapshot the
+//! view draws at display rate. The only module here that mixes browser
+//! calls and app state; each piece it drives is small and tested alone.
+
+use super::demo::DemoSource;
+use super::serial::{self, SerialError};
+use super::session::{LiveSession, LiveSnapshot};
+use jointlab_fusion::Roles;
+use leptos::prelude::*;
+use std::cell::Cell;
+use std::rc::Rc;
+use web_sys::SerialPort;
+
+/// How often the view is refreshed and the demo pumped, ms.
+pub const REFRESH_MS: u64 = 100;
+
+/// What feeds the session right now.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Source {
+    None,
+    Demo,
+    Serial,
+}
+
+struct Connection {
+    port: SerialPort,
+    stop: Rc<Cell<bool>>,
+}
+
+/// A cheap, copyable handle (all fields are arena handles).
+#[derive(Clone, Copy)]
+pub struct LiveController {
+    session: StoredValue<LiveSession, LocalStorage>,
+    demo: StoredValue<Option<DemoSource>, LocalStorage>,
+    connection: StoredValue<Option<Connection>, LocalStorage>,
+    /// The view's data, refreshed every [`REFRESH_MS`].
+    pub snapshot: RwSignal<LiveSnapshot>,
+    pub source: RwSignal<Source>,
+    /// A plain-words message about the connection, if any.
+    pub message: RwSignal<Option<String>>,
+    pub baud: RwSignal<u32>,
+}
+
+/// Host time in ms (the page's monotonic clock).
+pub fn now_ms() -> f64 {
+    web_sys::window()
+        .and_then(|w| w.performance())
+        .map_or(0.0, |p| p.now())
+}
+
+impl LiveController {
+    /// Creates the controller, starts the refresh timer, listens for
+    /// plug events and reopens a port granted before.
+    pub fn start() -> Self {
+        let controller = Self {
+            session: StoredValue::new_local(LiveSession::new()),
+            demo: StoredValue::new_local(None),
+            connection: StoredValue::new_local(None),
+            snapshot: RwSignal::new(LiveSnapshot::default()),
+            source: RwSignal::new(Source::None),
+            message: RwSignal::new(None),
+            baud: RwSignal::new(serial::DEFAULT_BAUD),
+        };
+        let handle = set_interval_with_handle(
+            move || controller.tick(),
+            std::time::Duration::from_millis(REFRESH_MS),
+        );
+        if let Ok(handle) = handle {
+            on_cleanup(move || handle.clear());
+        }
+        serial::on_connection_change(move |connected| {
+            if connected {
+                controller.reconnect_granted();
+            } else if controller.source.get_untracked() == Source::Serial {
+                controller
+                    .message
+                    .set(Some(SerialError::Lost("unplugged".into()).message()));
+            }
+        });
+        controller.reconnect_granted();
+        controller
+    }
+
+    fn tick(&self) {
+        let now = now_ms();
+        let bytes = self
+            .demo
+            .try_update_value(|d| d.as_mut().map(|d| d.pump(now)))
+            .flatten();
+        self.session.update_value(|s| {
+            if let Some(bytes) = &bytes {
+                s.feed(bytes, now);
+            }
+        });
+        let snap = self
+            .session
+            .try_update_value(|s| s.snapshot(now))
+            .unwrap_or_default();
+        self.snapshot.set(snap);
+    }
+
+    /// Starts the built-in simulated sensors (stops a serial connection first).
+    pub fn start_demo(&self) {
+        self.disconnect();
+        self.session.update_value(LiveSession::reset);
+        self.demo.set_value(Some(DemoSource::start(now_ms(), 1)));
+        self.source.set(Source::Demo);
+        self.message
+            .set(Some("Demo: simulated sensors on a moving wrist.".into()));
+    }
+
+    pub fn stop_demo(&self) {
+        self.demo.set_value(None);
+        if self.source.get_untracked() == Source::Demo {
+            self.source.set(Source::None);
+            self.message.set(None);
+        }
+    }
+
+    pub fn set_roles(&self, roles: Option<Roles>) {
+        self.session.update_value(|s| s.set_roles(roles));
+    }
+
+    /// The Connect button: the port picker, then open and read.
+    pub fn connect(&self, show_all: bool) {
+        let controller = *self;
+        leptos::task::spawn_local(async move {
+            match serial::request_port(show_all).await {
+                Ok(port) => controller.open_and_read(port).await,
+                Err(e) => controller.message.set(Some(e.message())),
+            }
+        });
+    }
+
+    /// Closes the serial connection cleanly (cancel the reader, release, close).
+    pub fn disconnect(&self) {
+        if let Some(connection) = self.connection.try_update_value(Option::take).flatten() {
+            connection.stop.set(true);
+            leptos::task::spawn_local(async move {
+                // The read loop cancels its reader and releases the lock; then close.
+                gloo_timers::future::TimeoutFuture::new(50).await;
+                serial::close(&connection.port).await;
+            });
+        }
+        if self.source.get_untracked() == Source::Serial {
+            self.source.set(Source::None);
+        }
+    }
+
+    fn reconnect_granted(&self) {
+        if self.source.get_untracked() == Source::Serial {
+            return;
+        }
+        let controller = *self;
+        leptos::task::spawn_local(async move {
+            if let Some(port) = serial::granted_ports().await.into_iter().next() {
+                controller.open_and_read(port).await;
+            }
+        });
+    }
+
+    async fn open_and_read(&self, port: SerialPort) {
+        self.demo.set_value(None);
+        if let Err(e) = serial::open(&port, self.baud.get_untracked()).await {
+            self.message.set(Some(e.message()));
+            return;
+        }
+        self.session.update_value(LiveSession::reset);
+        let stop = Rc::new(Cell::new(false));
+        self.connection.set_value(Some(Connection {
+            port: port.clone(),
+            stop: stop.clone(),
+        }));
+        self.source.set(Source::Serial);
+        self.message.set(Some("Connected to the receiver.".into()));
+        let session = self.session;
+        let result = serial::read_loop(&port, stop.clone(), move |bytes| {
+            session.update_value(|s| s.feed(bytes, now_ms()));
+        })
+        .await;
+        if !stop.get() {
+            // Not asked to stop: the device went away or the stream ended.
+            self.connection.set_value(None);
+            self.source.set(Source::None);
+            let error = result
+                .err()
+                .unwrap_or_else(|| SerialError::Lost("the stream ended".into()));
+            self.message.set(Some(error.message()));
+            serial::close(&port).await;
+        }
+    }
+}

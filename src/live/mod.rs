@@ -1,0 +1,14 @@
+//! The live view's machinery: a pure session core and its thin adapters.
+//!
+//! | module | job |
+//! | --- | --- |
+//! | [`session`] | bytes in, sensor states and angles out (no web types; tested natively) |
+//! | [`serial`] | the Web Serial adapter: pick, open, read, close, reconnect |
+//! | [`demo`] | the built-in simulated sensors, streaming through the same decoder path |
+
+pub mod controller;
+pub mod demo;
+pub mod serial;
+pub mod session;
+
+pub use session::{LinkState, LiveSession, LiveSnapshot, SensorView};

@@ -1,0 +1,439 @@
+//! The live session: whatever bytes arrive (a dongle or the demo), decoded
+//! by the protocol crate, each sensor tracked, the thesis method run
+//! causally on the hand and forearm pair, and a snapshot for the view.
+//!
+//! Pure: time comes in as an argument (host ms), nothing here touches the
+//! browser, so it is tested natively.
+
+use jointlab_fusion::thesis::streaming::{StreamSample, ThesisStream};
+use jointlab_fusion::thesis::ThesisParams;
+use jointlab_fusion::{AngleSample, Roles};
+use jointlab_protocol::clock::ClockFitter;
+use jointlab_protocol::{
+    ClockFit, Decoded, LineDecoder, MalformedCounts, Scale, SensorId, StreamTracker,
+};
+use std::collections::VecDeque;
+
+/// A sensor is `stale` after this long without a packet, ms.
+pub const STALE_AFTER_MS: f64 = 200.0;
+/// A sensor is `offline` after this long without a packet, ms.
+pub const OFFLINE_AFTER_MS: f64 = 2000.0;
+/// Sensors shown at most; packets of further ids are counted and ignored.
+pub const MAX_SENSORS: usize = 8;
+/// The plots' window, s.
+pub const WINDOW_S: f64 = 20.0;
+/// The clock fit is refreshed every this many packets of a sensor.
+const REFIT_EVERY: u64 = 100;
+
+/// A sensor's link state, as the status light shows it (`data-state`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LinkState {
+    Online,
+    Stale,
+    Offline,
+}
+
+impl LinkState {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            LinkState::Online => "online",
+            LinkState::Stale => "stale",
+            LinkState::Offline => "offline",
+        }
+    }
+
+    /// The words beside the light (never colour alone).
+    pub fn label(self) -> &'static str {
+        match self {
+            LinkState::Online => "Online",
+            LinkState::Stale => "Stale",
+            LinkState::Offline => "Offline",
+        }
+    }
+}
+
+/// What the sensor panel shows for one sensor.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SensorView {
+    pub id: SensorId,
+    /// `hand`, `forearm`, or `None` (not in the pair).
+    pub role: Option<&'static str>,
+    pub state: LinkState,
+    pub packets: u64,
+    pub rate_hz: f64,
+    pub loss_percent: f64,
+    /// Milliseconds since its last packet.
+    pub since_last_ms: f64,
+    /// Battery percent when a v2 line carries it.
+    pub battery_percent: Option<u8>,
+    /// Flips with each refresh that brought packets (the thesis's flashing light).
+    pub flash: bool,
+    /// Its own angle about y (thesis sign), deg, when it is in the pair.
+    pub own_angle_deg: Option<f64>,
+}
+
+/// Everything the live view draws, at one instant.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LiveSnapshot {
+    pub sensors: Vec<SensorView>,
+    pub roles: Option<Roles>,
+    pub latest: Option<AngleSample>,
+    pub malformed: MalformedCounts,
+    pub ignored_packets: u64,
+    /// (time s, flexion deg) over the last [`WINDOW_S`].
+    pub flexion: Vec<(f64, f64)>,
+    /// Per pair member, (time s, own angle deg): hand then forearm.
+    pub own_angles: [Vec<(f64, f64)>; 2],
+}
+
+impl LiveSnapshot {
+    pub fn sensor(&self, id: SensorId) -> Option<&SensorView> {
+        self.sensors.iter().find(|s| s.id == id)
+    }
+}
+
+struct Track {
+    id: SensorId,
+    tracker: StreamTracker,
+    fitter: ClockFitter,
+    fit: Option<ClockFit>,
+    first_time_ms: Option<i64>,
+    last_host_ms: f64,
+    battery_percent: Option<u8>,
+    packets_at_last_snapshot: u64,
+    flash: bool,
+}
+
+/// The running session.
+pub struct LiveSession {
+    decoder: LineDecoder,
+    tracks: Vec<Track>,
+    manual_roles: Option<Roles>,
+    active_roles: Option<Roles>,
+    stream: ThesisStream,
+    scale: Scale,
+    latest: Option<AngleSample>,
+    flexion: VecDeque<(f64, f64)>,
+    own_angles: [VecDeque<(f64, f64)>; 2],
+    ignored_packets: u64,
+}
+
+impl Default for LiveSession {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl LiveSession {
+    pub fn new() -> Self {
+        Self {
+            decoder: LineDecoder::new(),
+            tracks: Vec::new(),
+            manual_roles: None,
+            active_roles: None,
+            stream: ThesisStream::new(ThesisParams::default()),
+            scale: Scale::THESIS,
+            latest: None,
+            flexion: VecDeque::new(),
+            own_angles: [VecDeque::new(), VecDeque::new()],
+            ignored_packets: 0,
+        }
+    }
+
+    /// Chooses the pair by hand; `None` returns to the automatic choice
+    /// (with two or more sensors, the two lowest ids: the lower is the hand).
+    pub fn set_roles(&mut self, roles: Option<Roles>) {
+        self.manual_roles = roles;
+        self.restart_pair();
+    }
+
+    /// Feeds bytes that arrived at `host_ms`.
+    pub fn feed(&mut self, bytes: &[u8], host_ms: f64) {
+        let mut packets = Vec::new();
+        self.decoder.feed(bytes, |d| {
+            if let Decoded::Packet(p) = d {
+                packets.push(p);
+            }
+        });
+        for packet in packets {
+            self.on_packet(packet, host_ms);
+        }
+    }
+
+    /// Forgets the stream (a new connection): sensors, angles and counts.
+    pub fn reset(&mut self) {
+        let roles = self.manual_roles;
+        *self = Self::new();
+        self.manual_roles = roles;
+    }
+
+    fn on_packet(&mut self, packet: jointlab_protocol::Packet, host_ms: f64) {
+        let index = match self.tracks.iter().position(|t| t.id == packet.id) {
+            Some(i) => i,
+            None if self.tracks.len() < MAX_SENSORS => {
+                self.tracks.push(Track {
+                    id: packet.id,
+                    tracker: StreamTracker::new(),
+                    fitter: ClockFitter::default(),
+                    fit: None,
+                    first_time_ms: None,
+                    last_host_ms: host_ms,
+                    battery_percent: None,
+                    packets_at_last_snapshot: 0,
+                    flash: false,
+                });
+                self.tracks.sort_by_key(|t| t.id);
+                self.update_auto_roles();
+                self.tracks
+                    .iter()
+                    .position(|t| t.id == packet.id)
+                    .expect("just added")
+            }
+            None => {
+                self.ignored_packets += 1;
+                return;
+            }
+        };
+        let track = &mut self.tracks[index];
+        let tracked =
+            track
+                .tracker
+                .push(packet.timestamp_ms, packet.status.as_ref(), Some(host_ms));
+        track.last_host_ms = host_ms;
+        track.battery_percent = packet
+            .status
+            .and_then(|s| s.battery_percent)
+            .or(track.battery_percent);
+        track.fitter.push(tracked.time_ms as f64, host_ms);
+        if track.fit.is_none() || track.tracker.stats().packets % REFIT_EVERY == 0 {
+            track.fit = track.fitter.fit();
+        }
+        let aligned_ms = track
+            .fit
+            .map_or(host_ms, |f| f.to_host_ms(tracked.time_ms as f64));
+        let first = *track.first_time_ms.get_or_insert(tracked.time_ms);
+        let Some(roles) = self.active_roles else {
+            return;
+        };
+        let sample = StreamSample {
+            own_ms: tracked.time_ms as f64,
+            aligned_ms,
+            accel_g: self.scale.accel_g(packet.accel),
+            gyro_dps: self.scale.gyro_dps(packet.gyro),
+        };
+        let mut outputs = Vec::new();
+        if packet.id == roles.hand {
+            let time_s = (tracked.time_ms - first) as f64 / 1000.0;
+            self.stream
+                .push_hand(sample, time_s, &mut |a| outputs.push(a));
+            if let Some((y, _)) = self.stream.hand.latest() {
+                push_window(&mut self.own_angles[0], (time_s, y));
+            }
+        } else if packet.id == roles.forearm {
+            self.stream.push_forearm(sample, &mut |a| outputs.push(a));
+            if let (Some((y, _)), Some(latest)) = (self.stream.forearm.latest(), self.latest) {
+                push_window(&mut self.own_angles[1], (latest.time_s, y));
+            }
+        }
+        for a in outputs {
+            self.latest = Some(a);
+            push_window(&mut self.flexion, (a.time_s, a.flexion_deg));
+        }
+    }
+
+    fn update_auto_roles(&mut self) {
+        if self.manual_roles.is_none() && self.active_roles.is_none() && self.tracks.len() >= 2 {
+            self.restart_pair();
+        }
+    }
+
+    fn restart_pair(&mut self) {
+        self.active_roles = self.manual_roles.or(match self.tracks.as_slice() {
+            [a, b, ..] => Some(Roles {
+                hand: a.id,
+                forearm: b.id,
+            }),
+            _ => None,
+        });
+        self.stream = ThesisStream::new(ThesisParams::default());
+        self.latest = None;
+        self.flexion.clear();
+        self.own_angles.iter_mut().for_each(VecDeque::clear);
+        for t in &mut self.tracks {
+            t.first_time_ms = None;
+        }
+    }
+
+    /// The view's data at `now_ms` (host time). Marks the flash of sensors
+    /// that sent packets since the last snapshot.
+    pub fn snapshot(&mut self, now_ms: f64) -> LiveSnapshot {
+        let roles = self.active_roles;
+        let stream = &self.stream;
+        let sensors = self
+            .tracks
+            .iter_mut()
+            .map(|t| {
+                let stats = t.tracker.stats();
+                let since = (now_ms - t.last_host_ms).max(0.0);
+                if stats.packets != t.packets_at_last_snapshot {
+                    t.flash = !t.flash;
+                    t.packets_at_last_snapshot = stats.packets;
+                }
+                let role = roles.and_then(|r| {
+                    if r.hand == t.id {
+                        Some("hand")
+                    } else if r.forearm == t.id {
+                        Some("forearm")
+                    } else {
+                        None
+                    }
+                });
+                let own_angle_deg = match role {
+                    Some("hand") => stream.hand.latest().map(|a| a.0),
+                    Some("forearm") => stream.forearm.latest().map(|a| a.0),
+                    _ => None,
+                };
+                SensorView {
+                    id: t.id,
+                    role,
+                    state: link_state(since),
+                    packets: stats.packets,
+                    rate_hz: stats.rate_hz,
+                    loss_percent: stats.loss_percent,
+                    since_last_ms: since,
+                    battery_percent: t.battery_percent,
+                    flash: t.flash,
+                    own_angle_deg,
+                }
+            })
+            .collect();
+        LiveSnapshot {
+            sensors,
+            roles,
+            latest: self.latest,
+            malformed: *self.decoder.malformed(),
+            ignored_packets: self.ignored_packets,
+            flexion: self.flexion.iter().copied().collect(),
+            own_angles: [
+                self.own_angles[0].iter().copied().collect(),
+                self.own_angles[1].iter().copied().collect(),
+            ],
+        }
+    }
+}
+
+/// The light for a sensor last heard `since_ms` ago.
+pub fn link_state(since_ms: f64) -> LinkState {
+    if since_ms >= OFFLINE_AFTER_MS {
+        LinkState::Offline
+    } else if since_ms >= STALE_AFTER_MS {
+        LinkState::Stale
+    } else {
+        LinkState::Online
+    }
+}
+
+fn push_window(window: &mut VecDeque<(f64, f64)>, point: (f64, f64)) {
+    window.push_back(point);
+    while window.front().is_some_and(|&(t, _)| t < point.0 - WINDOW_S) {
+        window.pop_front();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use jointlab_sim::{Scenario, Simulator};
+
+    fn id(n: u8) -> SensorId {
+        SensorId::from_number(n).unwrap()
+    }
+
+    #[test]
+    fn lights_go_stale_then_offline() {
+        assert_eq!(link_state(0.0), LinkState::Online);
+        assert_eq!(link_state(199.0), LinkState::Online);
+        assert_eq!(link_state(200.0), LinkState::Stale);
+        assert_eq!(link_state(2000.0), LinkState::Offline);
+    }
+
+    #[test]
+    fn a_simulated_stream_gives_sensors_roles_and_the_offline_angle() {
+        let scenario = Scenario::by_name("fixed-angle-60").unwrap();
+        let mut sim = Simulator::new(scenario, 1);
+        let mut session = LiveSession::new();
+        let mut last_host = 0.0;
+        sim.run_until(15.0, |line| {
+            session.feed(&line.bytes, line.host_ms);
+            last_host = line.host_ms;
+        });
+        let snap = session.snapshot(last_host + 10.0);
+        assert_eq!(snap.sensors.len(), 2);
+        assert_eq!(
+            snap.roles,
+            Some(Roles {
+                hand: id(11),
+                forearm: id(12)
+            })
+        );
+        assert!(snap.sensors.iter().all(|s| s.state == LinkState::Online));
+        assert_eq!(snap.sensor(id(11)).unwrap().role, Some("hand"));
+        let corrupted: u64 = sim.link_counts().iter().map(|(_, c)| c.corrupted).sum();
+        assert_eq!(
+            snap.malformed.total(),
+            1 + corrupted,
+            "the garbage at connect and the damaged lines"
+        );
+        let latest = snap.latest.expect("angles flow");
+        assert!((latest.flexion_deg - 60.0).abs() < 5.0, "{latest:?}");
+        assert!(!snap.flexion.is_empty());
+        // Later, with no packets: stale, then offline.
+        let snap = session.snapshot(last_host + 500.0);
+        assert!(snap.sensors.iter().all(|s| s.state == LinkState::Stale));
+        let snap = session.snapshot(last_host + 5000.0);
+        assert!(snap.sensors.iter().all(|s| s.state == LinkState::Offline));
+    }
+
+    #[test]
+    fn more_than_eight_sensors_are_counted_and_ignored() {
+        let mut session = LiveSession::new();
+        for n in 10..20u8 {
+            session.feed(format!("{n},0,0,0,16384,0,0,0,0,0,0\n").as_bytes(), 0.0);
+        }
+        let snap = session.snapshot(0.0);
+        assert_eq!(snap.sensors.len(), MAX_SENSORS);
+        assert_eq!(snap.ignored_packets, 2);
+    }
+
+    #[test]
+    fn roles_can_be_assigned_by_hand() {
+        let mut session = LiveSession::new();
+        for n in [11u8, 12, 21] {
+            session.feed(format!("{n},0,0,0,16384,0,0,0,0,0,0\n").as_bytes(), 0.0);
+        }
+        assert_eq!(
+            session.snapshot(0.0).roles,
+            Some(Roles {
+                hand: id(11),
+                forearm: id(12)
+            })
+        );
+        session.set_roles(Some(Roles {
+            hand: id(21),
+            forearm: id(11),
+        }));
+        let snap = session.snapshot(0.0);
+        assert_eq!(snap.sensor(id(21)).unwrap().role, Some("hand"));
+        assert_eq!(snap.sensor(id(12)).unwrap().role, None);
+    }
+
+    #[test]
+    fn garbage_is_counted_never_fatal() {
+        let mut session = LiveSession::new();
+        session.feed(b"\x00\xff garbage\n12,1,2\n", 0.0);
+        session.feed(b"11,0,0,0,16384,0,0,0,0,0,0\n", 1.0);
+        let snap = session.snapshot(1.0);
+        assert_eq!(snap.malformed.total(), 2);
+        assert_eq!(snap.sensors.len(), 1);
+    }
+}

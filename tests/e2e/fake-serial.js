@@ -1,0 +1,74 @@
+// A stand-in for navigator.serial with the standard surface only
+// (requestPort, getPorts, connect/disconnect events; a port with open,
+// readable, writable, close, getInfo). It replays recorded dongle lines at
+// their recorded pace. Installed with Playwright's addInitScript(fn, data):
+// `data.lines` is [[offset_ms, "line\r\n"], ...]. Tests drive it through
+// window.__fakeSerial: unplug(), replug(), and read what the app asked for.
+window.__installFakeSerial = function install(data) {
+  const encoder = new TextEncoder();
+  const state = { requestOptions: null, baudRate: null, granted: false, opens: 0, position: 0 };
+
+  class FakePort extends EventTarget {
+    constructor() {
+      super();
+      this.readable = null;
+      this.writable = new WritableStream({});
+      this.timer = null;
+    }
+    getInfo() {
+      return { usbVendorId: 0x2341, usbProductId: 0x0043 };
+    }
+    async open(options) {
+      if (this.readable) throw new DOMException('The port is already open.', 'InvalidStateError');
+      if (state.unplugged) throw new DOMException('The device has been lost.', 'NetworkError');
+      state.baudRate = options.baudRate;
+      state.opens += 1;
+      const started = performance.now();
+      const base = state.position < data.lines.length ? data.lines[state.position][0] : 0;
+      this.readable = new ReadableStream({
+        start: (controller) => {
+          this.controller = controller;
+          // A USB-like chunk every 10 ms: every line due by now.
+          this.timer = setInterval(() => {
+            const due = performance.now() - started + base;
+            let chunk = '';
+            while (state.position < data.lines.length && data.lines[state.position][0] <= due) {
+              chunk += data.lines[state.position][1];
+              state.position += 1;
+            }
+            if (chunk) controller.enqueue(encoder.encode(chunk));
+          }, 10);
+        },
+        cancel: () => clearInterval(this.timer),
+      });
+    }
+    async close() {
+      clearInterval(this.timer);
+      this.readable = null;
+    }
+  }
+
+  const port = new FakePort();
+  const serial = new EventTarget();
+  serial.requestPort = async (options) => {
+    state.requestOptions = options ?? null;
+    state.granted = true;
+    return port;
+  };
+  serial.getPorts = async () => (state.granted && !state.unplugged ? [port] : []);
+  state.unplug = () => {
+    state.unplugged = true;
+    clearInterval(port.timer);
+    try {
+      port.controller.error(new DOMException('The device has been lost.', 'NetworkError'));
+    } catch (e) {}
+    port.readable = null;
+    serial.dispatchEvent(new Event('disconnect'));
+  };
+  state.replug = () => {
+    state.unplugged = false;
+    serial.dispatchEvent(new Event('connect'));
+  };
+  window.__fakeSerial = state;
+  Object.defineProperty(Navigator.prototype, 'serial', { get: () => serial, configurable: true });
+};

@@ -1,0 +1,127 @@
+// The Live page in a real browser: the demo, and a fake navigator.serial
+// replaying a simulated recording at real speed.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { readFileSync, mkdtempSync, existsSync } from 'node:fs';
+import { join } from 'node:path';
+import { tmpdir } from 'node:os';
+import { serveDist, launchBrowser, screenshot, ROOT } from './support.mjs';
+
+let server;
+let context;
+const work = mkdtempSync(join(tmpdir(), 'jointlab-live-'));
+
+function jointlab(...args) {
+  const release = join(ROOT, 'target/release/jointlab');
+  const binary = existsSync(release) ? release : join(ROOT, 'target/debug/jointlab');
+  return execFileSync(binary, args, { encoding: 'utf8', maxBuffer: 1 << 28 });
+}
+
+/** The recording's raw dongle lines with their pace: [[offset_ms, line], ...]. */
+function replayOf(recordingPath) {
+  const rows = readFileSync(recordingPath, 'utf8').split('\n').filter((l) => l && !l.startsWith('#') && !l.startsWith('host_ms'));
+  const first = parseFloat(rows[0]);
+  return rows.map((row) => {
+    const comma = row.indexOf(',');
+    return [parseFloat(row.slice(0, comma)) - first, row.slice(comma + 1) + '\r\n'];
+  });
+}
+
+const fakeSerialSource = readFileSync(new URL('./fake-serial.js', import.meta.url), 'utf8');
+
+async function pageWithFakeSerial(lines) {
+  const page = await context.newPage();
+  await page.addInitScript(({ source, lines }) => {
+    // eslint-disable-next-line no-eval
+    (0, eval)(source);
+    window.__installFakeSerial({ lines });
+  }, { source: fakeSerialSource, lines });
+  return page;
+}
+
+before(async () => {
+  server = await serveDist();
+  context = await launchBrowser();
+});
+
+after(async () => {
+  await context?.close();
+  await server?.close();
+});
+
+test('the demo streams simulated sensors through the decoder', async () => {
+  const page = await context.newPage();
+  await page.goto(server.url);
+  await page.getByTestId('demo').click();
+  for (const id of ['11', '12']) {
+    await page.waitForSelector(`[data-testid="sensor-status-${id}"][data-state="online"]`, { timeout: 10000 });
+  }
+  await page.waitForFunction(() => /^-?\d+\.\d°$/.test(document.querySelector('[data-testid="live-angle"]').textContent), null, { timeout: 15000 });
+  // The garbage the simulated dongle prints at connect is counted, not fatal.
+  assert.match(await page.getByTestId('malformed-count').textContent(), /skipped: [1-9]/);
+  await page.waitForTimeout(4000);
+  await screenshot(page, 'live-demo');
+  await page.getByTestId('demo').click();
+  await page.waitForSelector('[data-testid="sensor-status-11"][data-state="offline"]', { timeout: 5000 });
+  await page.close();
+});
+
+test('a replayed dongle stream: states, angle agreeing with the command line, unplug and replug', async () => {
+  jointlab('simulate', '--scenario', 'fixed-angle-60', '--seed', '4', '-o', work);
+  const recording = join(work, 'fixed-angle-60.rec.csv');
+  const offline = new Map(
+    jointlab('angles', recording, '--method', 'thesis')
+      .trim()
+      .split('\n')
+      .slice(1)
+      .map((l) => l.split(',').map(Number))
+      .map(([t, flexion]) => [t.toFixed(3), flexion]),
+  );
+  const page = await pageWithFakeSerial(replayOf(recording));
+  await page.goto(server.url);
+  await page.getByTestId('connect').click();
+  await page.waitForSelector('[data-testid="sensor-status-11"][data-state="online"]', { timeout: 5000 });
+  await page.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 5000 });
+  const asked = await page.evaluate(() => window.__fakeSerial.requestOptions);
+  assert.ok(asked.filters.some((f) => f.usbVendorId === 0x2341), 'filters name the Arduino vendor');
+  assert.equal(await page.evaluate(() => window.__fakeSerial.baudRate), 115200);
+
+  // Checkpoints past the 4 s drift window: the live angle equals the offline one at its time.
+  // Waits of 7 s, then 3 s and 3 s: checkpoints at about 7, 10 and 13 s of a 23 s trial.
+  for (const wait of [7000, 3000, 3000]) {
+    await page.waitForTimeout(wait);
+    const { text, time } = await page.evaluate(() => {
+      const el = document.querySelector('[data-testid="live-angle"]');
+      return { text: el.textContent, time: el.dataset.timeS };
+    });
+    const live = parseFloat(text);
+    const expected = offline.get(time);
+    assert.ok(expected !== undefined, `offline output has time ${time}`);
+    assert.ok(Math.abs(live - expected) <= 1.0, `at ${time}s: live ${live} vs offline ${expected}`);
+  }
+  await screenshot(page, 'live-serial');
+
+  await page.evaluate(() => window.__fakeSerial.unplug());
+  await page.waitForSelector('[data-testid="sensor-status-11"][data-state="offline"]', { timeout: 5000 });
+  assert.match(await page.getByTestId('connection-message').textContent(), /disconnected/i);
+
+  await page.evaluate(() => window.__fakeSerial.replug());
+  await page.waitForSelector('[data-testid="sensor-status-11"][data-state="online"]', { timeout: 5000 });
+  assert.equal(await page.evaluate(() => window.__fakeSerial.opens), 2);
+  await page.close();
+});
+
+test('without Web Serial the app says which browsers have it, and the demo still works', async () => {
+  const page = await context.newPage();
+  await page.addInitScript(() => {
+    Object.defineProperty(Navigator.prototype, 'serial', { get: () => undefined, configurable: true });
+  });
+  await page.goto(server.url);
+  await page.getByTestId('connect').click();
+  await page.waitForFunction(() => /Chrome/.test(document.querySelector('[data-testid="connection-message"]').textContent));
+  assert.match(await page.getByTestId('connection-message').textContent(), /Edge/);
+  await page.getByTestId('demo').click();
+  await page.waitForSelector('[data-testid="sensor-status-11"][data-state="online"]', { timeout: 10000 });
+  await page.close();
+});
