@@ -55,6 +55,7 @@ pub static SCENARIOS: &[Scenario] = &[
     Scenario { name: "pan-tilt-125ms", description: "thesis 6.3: as pan-tilt-250ms with 125 ms pauses", build: |seed| pan_tilt(seed, 0.125) },
     Scenario { name: "butterfly-slow", description: "thesis 6.4: two steppers in opposite directions, steps of 15..120 deg each (30..240 deg relative), 30 deg/s", build: |seed| butterfly(seed, 30.0) },
     Scenario { name: "butterfly-fast", description: "thesis 6.4: as butterfly-slow at 180 deg/s", build: |seed| butterfly(seed, 180.0) },
+    Scenario { name: "steppers-synchronized", description: "thesis 6.2: the two steppers turning together (steps of 15..120 deg at 30 deg/s), so the relative angle stays zero", build: steppers_synchronized },
     Scenario { name: "precise", description: "thesis 6.5: stepper arm to 29.98, 60.00 and 94.84 deg, five repetitions each, 5 s holds; forearm sensor static", build: precise },
     Scenario { name: "fixed-angle-30", description: "thesis 6.6: wrist locked at 30 deg, the arm waved up and down five times", build: |seed| fixed_angle(seed, 30.0) },
     Scenario { name: "fixed-angle-60", description: "thesis 6.6: wrist locked at 60 deg", build: |seed| fixed_angle(seed, 60.0) },
@@ -188,18 +189,15 @@ fn pan_tilt(seed: u64, pause_s: f64) -> Setup {
     }
 }
 
-fn butterfly(seed: u64, speed_dps: f64) -> Setup {
-    let mut right = Trajectory::starting_at(0.0).hold(STILL_START_S);
-    for step in 1..=8 {
-        right = right
-            .move_to(15.0 * f64::from(step), speed_dps)
-            .hold(0.5)
-            .move_to(0.0, speed_dps)
-            .hold(1.0);
-    }
+/// The two-stepper rig: the hand sensor's arm turns by `angle(t)`, the
+/// forearm sensor's by `direction * angle(t)` (-1: opposite, the butterfly;
+/// +1: together, the thesis's section 6.2 check that the difference stays 0).
+fn two_steppers(seed: u64, name: &'static str, speed_dps: f64, direction: f64) -> Setup {
+    let right = stepper_steps(speed_dps);
     let duration = right.duration_s() + 1.0;
-    // Right motor carries the hand sensor, left the forearm sensor; they
-    // turn in opposite directions about parallel horizontal (y) axes.
+    // At zero both arms hang down with each sensor's x axis up, so a sensor's
+    // own x-z angle starts at 0 and stays inside ±180 deg up to the 120 deg
+    // steps (the thesis's figure 6.12 range). Sensors 10 cm out along each arm.
     let motion = boxed(duration, move |t| {
         let angle = right.at(t);
         BodyPoses {
@@ -208,25 +206,44 @@ fn butterfly(seed: u64, speed_dps: f64) -> Setup {
                 position_m: DVec3::new(0.0, 0.1, 0.3),
             },
             forearm: Pose {
-                rotation: flexion(-angle + 90.0),
+                rotation: flexion(direction * angle + 90.0),
                 position_m: DVec3::new(0.0, -0.1, 0.3),
             },
         }
     });
-    // At zero both arms hang down with each sensor's x axis up, so a sensor's
-    // own x-z angle starts at 0 and stays inside ±180 deg up to the 120 deg
-    // steps (the thesis's figure 6.12 range). Sensors 10 cm out along each arm.
     let arm = at(DVec3::new(-0.1, 0.0, 0.0));
     Setup {
-        name: if speed_dps > 100.0 {
-            "butterfly-fast"
-        } else {
-            "butterfly-slow"
-        },
+        name,
         motion,
         sensors: sensors(seed, arm, arm, ImuModel::TYPICAL, LinkModel::TYPICAL),
         garbage_at_connect: true,
     }
+}
+
+/// Steps of 15 to 120 deg, each out and back, after the still start.
+fn stepper_steps(speed_dps: f64) -> Trajectory {
+    let mut t = Trajectory::starting_at(0.0).hold(STILL_START_S);
+    for step in 1..=8 {
+        t = t
+            .move_to(15.0 * f64::from(step), speed_dps)
+            .hold(0.5)
+            .move_to(0.0, speed_dps)
+            .hold(1.0);
+    }
+    t
+}
+
+fn steppers_synchronized(seed: u64) -> Setup {
+    two_steppers(seed, "steppers-synchronized", 30.0, 1.0)
+}
+
+fn butterfly(seed: u64, speed_dps: f64) -> Setup {
+    let name = if speed_dps > 100.0 {
+        "butterfly-fast"
+    } else {
+        "butterfly-slow"
+    };
+    two_steppers(seed, name, speed_dps, -1.0)
 }
 
 /// The precise test's set angles (thesis table 6.5).

@@ -32,6 +32,7 @@ const SCENARIOS: &[(&str, f64)] = &[
     ("pan-tilt-125ms", 0.08),
     ("butterfly-slow", 0.3),
     ("butterfly-fast", 0.3),
+    ("steppers-synchronized", 0.3),
     ("precise", 2.0),
     ("fixed-angle-30", 5.0),
     ("fixed-angle-60", 5.0),
