@@ -55,10 +55,9 @@ fn draw(canvas: &web_sys::HtmlCanvasElement, s: &LiveSnapshot) {
         (&s.flexion, RGBColor(11, 92, 173), "flexion"),
     ];
     for (points, colour, label) in series {
-        if let Ok(drawn) = chart.draw_series(LineSeries::new(
-            points.iter().copied(),
-            colour.stroke_width(2),
-        )) {
+        if let Ok(drawn) =
+            chart.draw_series(LineSeries::new(decimated(points), colour.stroke_width(2)))
+        {
             drawn
                 .label(label)
                 .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], colour));
@@ -71,3 +70,18 @@ fn draw(canvas: &web_sys::HtmlCanvasElement, s: &LiveSnapshot) {
         .draw();
     let _ = root.present();
 }
+
+/// At most [`MAX_POINTS`] points of a series, evenly picked (the last kept):
+/// a 900 px plot shows no more, and each point is a canvas call.
+fn decimated(points: &[Point]) -> impl Iterator<Item = Point> + '_ {
+    let step = points.len().div_ceil(MAX_POINTS).max(1);
+    let last = points.len().saturating_sub(1);
+    points
+        .iter()
+        .enumerate()
+        .filter(move |(i, _)| i % step == 0 || *i == last)
+        .map(|(_, p)| *p)
+}
+
+/// Points drawn per series at most.
+const MAX_POINTS: usize = 450;

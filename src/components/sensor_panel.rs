@@ -64,7 +64,53 @@ fn SensorCard(id: SensorId, controller: LiveController) -> impl IntoView {
                 <dt>"Battery"</dt>
                 <dd>{move || view_of().and_then(|v| v.battery_percent).map_or("unknown".to_owned(), |b| format!("{b} %"))}</dd>
             </dl>
+            <IntervalPlot id controller />
             <button type="button" class="small" on:click=make_hand>"Make this the hand"</button>
         </article>
+    }
+}
+
+/// Seconds per sample of the sensor's last packets, like the thesis's
+/// figures 4.8 to 4.11: a flat line at 0.01 s, with spikes where packets were lost.
+#[component]
+fn IntervalPlot(id: SensorId, controller: LiveController) -> impl IntoView {
+    use leptos::html::Canvas;
+    use plotters::prelude::*;
+    use plotters_canvas::CanvasBackend;
+    let canvas = NodeRef::<Canvas>::new();
+    let snapshot = controller.snapshot;
+    Effect::new(move |_| {
+        let Some(canvas) = canvas.get() else { return };
+        snapshot.with(|s| {
+            let Some(view) = s.sensor(id) else { return };
+            let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) else {
+                return;
+            };
+            let root = backend.into_drawing_area();
+            let _ = root.fill(&WHITE);
+            let top = view.intervals_s.iter().copied().fold(0.03f64, f64::max) * 1.1;
+            let Ok(mut chart) = ChartBuilder::on(&root)
+                .margin(4)
+                .x_label_area_size(16)
+                .y_label_area_size(40)
+                .build_cartesian_2d(0..view.intervals_s.len().max(1), 0.0..top)
+            else {
+                return;
+            };
+            let _ = chart
+                .configure_mesh()
+                .disable_x_mesh()
+                .y_labels(3)
+                .x_labels(3)
+                .draw();
+            let _ = chart.draw_series(LineSeries::new(
+                view.intervals_s.iter().copied().enumerate(),
+                RGBColor(11, 92, 173),
+            ));
+            let _ = root.present();
+        });
+    });
+    view! {
+        <canvas node_ref=canvas class="interval-plot" width="260" height="90" aria-label=format!("seconds per sample of sensor {id}")></canvas>
     }
 }

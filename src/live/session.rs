@@ -22,6 +22,8 @@ pub const OFFLINE_AFTER_MS: f64 = 2000.0;
 pub const MAX_SENSORS: usize = 8;
 /// The plots' window, s.
 pub const WINDOW_S: f64 = 20.0;
+/// Intervals kept per sensor for the seconds-per-sample plot.
+pub const INTERVALS_KEPT: usize = 500;
 /// The clock fit is refreshed every this many packets of a sensor.
 const REFIT_EVERY: u64 = 100;
 
@@ -70,6 +72,8 @@ pub struct SensorView {
     pub flash: bool,
     /// Its own angle about y (thesis sign), deg, when it is in the pair.
     pub own_angle_deg: Option<f64>,
+    /// Seconds per sample of its last packets (the thesis's figures 4.8 to 4.11).
+    pub intervals_s: Vec<f64>,
 }
 
 /// Everything the live view draws, at one instant.
@@ -102,6 +106,7 @@ struct Track {
     battery_percent: Option<u8>,
     packets_at_last_snapshot: u64,
     flash: bool,
+    intervals_s: VecDeque<f64>,
 }
 
 /// The running session.
@@ -181,6 +186,7 @@ impl LiveSession {
                     battery_percent: None,
                     packets_at_last_snapshot: 0,
                     flash: false,
+                    intervals_s: VecDeque::with_capacity(INTERVALS_KEPT),
                 });
                 self.tracks.sort_by_key(|t| t.id);
                 self.update_auto_roles();
@@ -200,6 +206,12 @@ impl LiveSession {
                 .tracker
                 .push(packet.timestamp_ms, packet.status.as_ref(), Some(host_ms));
         track.last_host_ms = host_ms;
+        if let Some(interval) = tracked.interval_ms {
+            if track.intervals_s.len() == INTERVALS_KEPT {
+                track.intervals_s.pop_front();
+            }
+            track.intervals_s.push_back(interval as f64 / 1000.0);
+        }
         track.battery_percent = packet
             .status
             .and_then(|s| s.battery_percent)
@@ -304,6 +316,7 @@ impl LiveSession {
                     battery_percent: t.battery_percent,
                     flash: t.flash,
                     own_angle_deg,
+                    intervals_s: t.intervals_s.iter().copied().collect(),
                 }
             })
             .collect();
@@ -387,6 +400,12 @@ mod tests {
         let latest = snap.latest.expect("angles flow");
         assert!((latest.flexion_deg - 60.0).abs() < 5.0, "{latest:?}");
         assert!(!snap.flexion.is_empty());
+        let intervals = &snap.sensor(id(11)).unwrap().intervals_s;
+        assert_eq!(intervals.len(), INTERVALS_KEPT);
+        assert!(
+            intervals.iter().all(|&s| (0.009..=0.2).contains(&s)),
+            "{intervals:?}"
+        );
         // Later, with no packets: stale, then offline.
         let snap = session.snapshot(last_host + 500.0);
         assert!(snap.sensors.iter().all(|s| s.state == LinkState::Stale));

@@ -48,9 +48,23 @@ pub fn LivePage() -> impl IntoView {
             </div>
             <AnglePlot snapshot />
             <SensorPanel controller />
-            <p class="muted" data-testid="malformed-count">
+            <p class="muted" data-testid="malformed-count" data-wasm-memory-bytes=move || { snapshot.track(); wasm_memory_bytes() }>
                 {move || format!("Malformed lines skipped: {}", malformed())}
             </p>
         </section>
     }
+}
+
+/// The wasm module's linear memory, bytes (for the performance test: it must not keep growing).
+fn wasm_memory_bytes() -> String {
+    use wasm_bindgen::JsCast;
+    wasm_bindgen::memory()
+        .dyn_into::<js_sys::WebAssembly::Memory>()
+        .map(|m| {
+            m.buffer()
+                .unchecked_into::<js_sys::ArrayBuffer>()
+                .byte_length()
+                .to_string()
+        })
+        .unwrap_or_default()
 }

@@ -1,0 +1,105 @@
+// The live view under load, measured in headless Chromium: four sensors at
+// 100 Hz for 60 s through a fake navigator.serial. No long task over 50 ms,
+// main-thread busy time under 15 %, and neither the JS heap nor the wasm
+// memory keeps growing. Figures go to test-output/performance.json.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { readFileSync, writeFileSync, mkdtempSync, existsSync, mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+import { tmpdir } from 'node:os';
+import { serveDist, launchBrowser, ROOT, OUTPUT } from './support.mjs';
+
+const MEASURE_S = Number(process.env.PERF_SECONDS ?? 60);
+let server;
+let context;
+
+function jointlab(...args) {
+  const release = join(ROOT, 'target/release/jointlab');
+  return execFileSync(existsSync(release) ? release : join(ROOT, 'target/debug/jointlab'), args, { encoding: 'utf8' });
+}
+
+/** Four sensors: a simulated pair (11, 12) and the same pair again as 21, 22. */
+function fourSensorReplay() {
+  const work = mkdtempSync(join(tmpdir(), 'jointlab-perf-'));
+  jointlab('simulate', '--scenario', 'free-wrist', '--seed', '2', '--duration', String(MEASURE_S + 35), '-o', work);
+  const rows = readFileSync(join(work, 'free-wrist.rec.csv'), 'utf8').split('\n').filter((l) => l && !l.startsWith('#') && !l.startsWith('host_ms'));
+  const first = parseFloat(rows[0]);
+  const lines = [];
+  for (const row of rows) {
+    const comma = row.indexOf(',');
+    const offset = parseFloat(row.slice(0, comma)) - first;
+    const line = row.slice(comma + 1);
+    lines.push([offset, line + '\r\n']);
+    lines.push([offset + 2.5, line.replace(/^1([12]),/, '2$1,') + '\r\n']);
+  }
+  return lines.sort((a, b) => a[0] - b[0]);
+}
+
+before(async () => {
+  server = await serveDist();
+  context = await launchBrowser();
+});
+
+after(async () => {
+  await context?.close();
+  await server?.close();
+});
+
+test(`four sensors at 100 Hz for ${MEASURE_S} s stay smooth and bounded`, { timeout: (MEASURE_S + 60) * 1000 }, async () => {
+  const lines = fourSensorReplay();
+  const page = await context.newPage();
+  const source = readFileSync(new URL('./fake-serial.js', import.meta.url), 'utf8');
+  await page.addInitScript(({ source, lines }) => {
+    (0, eval)(source);
+    window.__installFakeSerial({ lines });
+    window.__longTasks = [];
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longTasks.push(e.duration);
+    }).observe({ type: 'longtask', buffered: true });
+  }, { source, lines });
+  await page.goto(server.url);
+  await page.getByTestId('connect').click();
+  for (const id of ['11', '12', '21', '22']) {
+    await page.waitForSelector(`[data-testid="sensor-status-${id}"][data-state="online"]`, { timeout: 10000 });
+  }
+  const cdp = await context.newCDPSession(page);
+  await cdp.send('Performance.enable');
+  const sample = async () => {
+    await cdp.send('HeapProfiler.collectGarbage');
+    const { metrics } = await cdp.send('Performance.getMetrics');
+    const m = Object.fromEntries(metrics.map((x) => [x.name, x.value]));
+    const wasm = Number(await page.getByTestId('malformed-count').getAttribute('data-wasm-memory-bytes'));
+    return { task_s: m.TaskDuration, heap: m.JSHeapUsedSize, wasm, wall: Date.now() / 1000 };
+  };
+  await page.waitForTimeout(22000); // warm-up: the 20 s plot windows fill first
+  const start = await sample();
+  await page.waitForTimeout(200); // let the forced collection's long-task entry arrive
+  const longTasksBefore = await page.evaluate(() => window.__longTasks.length);
+  await page.waitForTimeout(MEASURE_S * 1000);
+  // Read the long tasks before the end sample: its forced garbage collection is one.
+  const longTasks = await page.evaluate((n) => window.__longTasks.slice(n), longTasksBefore);
+  const end = await sample();
+  const states = await page.$$eval('[data-testid^="sensor-status-"]', (els) => els.map((e) => e.dataset.state));
+  const figures = {
+    seconds: end.wall - start.wall,
+    sensors: 4,
+    long_tasks_over_50ms: longTasks.filter((d) => d > 50).length,
+    longest_task_ms: Math.max(0, ...longTasks),
+    long_tasks_ms: longTasks,
+    main_thread_busy_percent: (100 * (end.task_s - start.task_s)) / (end.wall - start.wall),
+    js_heap_start_bytes: start.heap,
+    js_heap_end_bytes: end.heap,
+    wasm_memory_start_bytes: start.wasm,
+    wasm_memory_end_bytes: end.wasm,
+  };
+  mkdirSync(OUTPUT, { recursive: true });
+  writeFileSync(join(OUTPUT, 'performance.json'), JSON.stringify(figures, null, 2));
+  console.log('performance:', JSON.stringify(figures));
+  assert.deepEqual(states, ['online', 'online', 'online', 'online']);
+  assert.equal(figures.long_tasks_over_50ms, 0, `long tasks: ${longTasks}`);
+  assert.ok(figures.main_thread_busy_percent < 15, `busy ${figures.main_thread_busy_percent}%`);
+  assert.ok(end.heap - start.heap < 2e6, `JS heap grew by ${end.heap - start.heap} bytes`);
+  assert.ok(end.wasm - start.wasm <= 1 << 20, `wasm memory grew by ${end.wasm - start.wasm} bytes`);
+  await page.close();
+});
