@@ -79,9 +79,17 @@ fn IntervalPlot(id: SensorId, controller: LiveController) -> impl IntoView {
     use plotters_canvas::CanvasBackend;
     let canvas = NodeRef::<Canvas>::new();
     let snapshot = controller.snapshot;
-    Effect::new(move |_| {
-        let Some(canvas) = canvas.get() else { return };
+    // Redrawn on every 5th refresh (2 Hz): the intervals change slowly, and
+    // the main thread stays free for the stream.
+    Effect::new(move |refreshes: Option<u32>| {
+        let refreshes = refreshes.map_or(0, |n| n.wrapping_add(1));
+        let Some(canvas) = canvas.get() else {
+            return refreshes;
+        };
         snapshot.with(|s| {
+            if refreshes % 5 != 0 {
+                return;
+            }
             let Some(view) = s.sensor(id) else { return };
             let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) else {
                 return;
@@ -109,6 +117,7 @@ fn IntervalPlot(id: SensorId, controller: LiveController) -> impl IntoView {
             ));
             let _ = root.present();
         });
+        refreshes
     });
     view! {
         <canvas node_ref=canvas class="interval-plot" width="260" height="90" aria-label=format!("seconds per sample of sensor {id}")></canvas>
