@@ -5,7 +5,20 @@
 // `data.lines` is [[offset_ms, "line\r\n"], ...]. Tests drive it through
 // window.__fakeSerial: unplug(), replug(), and read what the app asked for.
 window.__installFakeSerial = function install(data) {
+  // The whole replay as one byte array and a table of line ends: a real
+  // port's stream makes little garbage, and neither should its stand-in.
   const encoder = new TextEncoder();
+  const offsets = new Float64Array(data.lines.length);
+  const ends = new Uint32Array(data.lines.length);
+  const bytes = encoder.encode(data.lines.map((l) => l[1]).join(''));
+  let end = 0;
+  data.lines.forEach(([offset, line], i) => {
+    offsets[i] = offset;
+    end += encoder.encode(line).length;
+    ends[i] = end;
+  });
+  const count = data.lines.length;
+  data = null;
   const state = { requestOptions: null, baudRate: null, granted: false, opens: 0, position: 0 };
 
   class FakePort extends EventTarget {
@@ -24,19 +37,19 @@ window.__installFakeSerial = function install(data) {
       state.baudRate = options.baudRate;
       state.opens += 1;
       const started = performance.now();
-      const base = state.position < data.lines.length ? data.lines[state.position][0] : 0;
+      const base = state.position < count ? offsets[state.position] : 0;
       this.readable = new ReadableStream({
         start: (controller) => {
           this.controller = controller;
           // A USB-like chunk every 10 ms: every line due by now.
           this.timer = setInterval(() => {
             const due = performance.now() - started + base;
-            let chunk = '';
-            while (state.position < data.lines.length && data.lines[state.position][0] <= due) {
-              chunk += data.lines[state.position][1];
+            const from = state.position === 0 ? 0 : ends[state.position - 1];
+            while (state.position < count && offsets[state.position] <= due) {
               state.position += 1;
             }
-            if (chunk) controller.enqueue(encoder.encode(chunk));
+            const to = state.position === 0 ? 0 : ends[state.position - 1];
+            if (to > from) controller.enqueue(bytes.slice(from, to));
           }, 10);
         },
         cancel: () => clearInterval(this.timer),
