@@ -16,6 +16,11 @@ cargo clippy -p jointlab-app --target wasm32-unknown-unknown --all-targets --loc
 step "native tests (cargo test --workspace)"
 cargo test --workspace --locked
 
+step "firmware drivers on the host (embedded-hal-mock)"
+cargo fmt --manifest-path firmware/Cargo.toml --all -- --check
+cargo clippy --manifest-path firmware/Cargo.toml --all-targets --locked -- -D warnings
+cargo test --manifest-path firmware/Cargo.toml --locked
+
 step "the protocol crate builds without std (as the firmware uses it)"
 cargo build -p jointlab-protocol --no-default-features --target wasm32-unknown-unknown --locked --quiet
 
