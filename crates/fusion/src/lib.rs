@@ -9,15 +9,21 @@
 //! | [`input`] | a recording's two sensor streams, converted to units, roles assigned, clocks aligned |
 //! | [`output`] | the angle series every method produces |
 //! | [`thesis`] | the thesis's chapter 5 algorithm, one step per file (`--method thesis`) |
+//! | [`orientation`] | a per-sensor 6-axis orientation estimator (gyro, earth-frame accelerometer, rest and bias) |
+//! | [`constrained`] | two orientations and the wrist's 2-DoF constraint (`--method constrained`) |
+//! | [`angles`] | the contract's flexion/deviation decomposition and unwrapping |
 //! | [`method`] | the method names the command line and the app offer |
 //! | [`evaluate`] | scoring against a ground truth (the accuracy benchmark) |
 #![no_std]
 #![forbid(unsafe_code)]
 extern crate alloc;
 
+pub mod angles;
+pub mod constrained;
 pub mod evaluate;
 pub mod input;
 pub mod method;
+pub mod orientation;
 pub mod output;
 pub mod thesis;
 

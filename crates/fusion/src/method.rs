@@ -1,5 +1,6 @@
 //! The methods offered by name (`jointlab angles --method NAME`).
 
+use crate::constrained::{self, ConstrainedParams};
 use crate::input::TwoSensorInput;
 use crate::output::AngleSeries;
 use crate::thesis::{self, ThesisParams};
@@ -19,17 +20,21 @@ pub struct Calibration {
 pub enum Method {
     /// The thesis's chapter 5 algorithm, faithfully.
     Thesis,
-    /// The project's most accurate method. Until the quaternion method of
-    /// fusion (2) lands, that is the thesis's algorithm.
+    /// Per-sensor quaternion orientations and the wrist's 2-DoF constraint
+    /// for the relative heading (work in progress towards fusion (2)).
+    Constrained,
+    /// The project's most accurate method. Until the constrained method
+    /// beats the thesis's on every scenario, that is the thesis's algorithm.
     Best,
 }
 
 impl Method {
-    pub const ALL: [Method; 2] = [Method::Thesis, Method::Best];
+    pub const ALL: [Method; 3] = [Method::Thesis, Method::Constrained, Method::Best];
 
     pub fn name(self) -> &'static str {
         match self {
             Method::Thesis => "thesis",
+            Method::Constrained => "constrained",
             Method::Best => "best",
         }
     }
@@ -52,6 +57,13 @@ impl Method {
         };
         match self {
             Method::Thesis | Method::Best => thesis::run(input, &params),
+            Method::Constrained => {
+                let mut series = constrained::run(input, &ConstrainedParams::default());
+                for s in &mut series.samples {
+                    s.flexion_deg -= calibration.table_offset_deg + calibration.zero_offset_deg;
+                }
+                series
+            }
         }
     }
 }

@@ -105,6 +105,7 @@ pub fn run(args: &Args) -> Result<()> {
                     zero_offset_deg: 0.0,
                 },
             ),
+            (Method::Constrained, Calibration::default()),
             (Method::Best, Calibration::default()),
         ];
         for (method, calibration) in runs {
