@@ -2,43 +2,14 @@
 // replaying a simulated recording at real speed.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { execFileSync } from 'node:child_process';
-import { readFileSync, mkdtempSync, existsSync } from 'node:fs';
+import { mkdtempSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { serveDist, launchBrowser, screenshot, ROOT } from './support.mjs';
+import { serveDist, launchBrowser, screenshot, jointlab, replayOf, pageWithFakeSerial } from './support.mjs';
 
 let server;
 let context;
 const work = mkdtempSync(join(tmpdir(), 'jointlab-live-'));
-
-function jointlab(...args) {
-  const release = join(ROOT, 'target/release/jointlab');
-  const binary = existsSync(release) ? release : join(ROOT, 'target/debug/jointlab');
-  return execFileSync(binary, args, { encoding: 'utf8', maxBuffer: 1 << 28 });
-}
-
-/** The recording's raw dongle lines with their pace: [[offset_ms, line], ...]. */
-function replayOf(recordingPath) {
-  const rows = readFileSync(recordingPath, 'utf8').split('\n').filter((l) => l && !l.startsWith('#') && !l.startsWith('host_ms'));
-  const first = parseFloat(rows[0]);
-  return rows.map((row) => {
-    const comma = row.indexOf(',');
-    return [parseFloat(row.slice(0, comma)) - first, row.slice(comma + 1) + '\r\n'];
-  });
-}
-
-const fakeSerialSource = readFileSync(new URL('./fake-serial.js', import.meta.url), 'utf8');
-
-async function pageWithFakeSerial(lines) {
-  const page = await context.newPage();
-  await page.addInitScript(({ source, lines }) => {
-    // eslint-disable-next-line no-eval
-    (0, eval)(source);
-    window.__installFakeSerial({ lines });
-  }, { source: fakeSerialSource, lines });
-  return page;
-}
 
 before(async () => {
   server = await serveDist();
@@ -78,7 +49,7 @@ test('a replayed dongle stream: states, angle agreeing with the command line, un
       .map((l) => l.split(',').map(Number))
       .map(([t, flexion]) => [t.toFixed(3), flexion]),
   );
-  const page = await pageWithFakeSerial(replayOf(recording));
+  const page = await pageWithFakeSerial(context, replayOf(recording));
   await page.goto(server.url);
   await page.getByTestId('connect').click();
   await page.waitForSelector('[data-testid="sensor-status-11"][data-state="online"]', { timeout: 5000 });

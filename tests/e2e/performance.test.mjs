@@ -8,34 +8,23 @@
 // Figures go to test-output/performance.json.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { execFileSync } from 'node:child_process';
-import { readFileSync, writeFileSync, mkdtempSync, existsSync, mkdirSync } from 'node:fs';
+import { writeFileSync, mkdtempSync, mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { serveDist, launchBrowser, ROOT, OUTPUT } from './support.mjs';
+import { serveDist, launchBrowser, OUTPUT, jointlab, replayOf, pageWithFakeSerial } from './support.mjs';
 
 const MEASURE_S = Number(process.env.PERF_SECONDS ?? 60);
 let server;
 let context;
 
-function jointlab(...args) {
-  const release = join(ROOT, 'target/release/jointlab');
-  return execFileSync(existsSync(release) ? release : join(ROOT, 'target/debug/jointlab'), args, { encoding: 'utf8' });
-}
-
 /** Four sensors: a simulated pair (11, 12) and the same pair again as 21, 22. */
 function fourSensorReplay() {
   const work = mkdtempSync(join(tmpdir(), 'jointlab-perf-'));
   jointlab('simulate', '--scenario', 'free-wrist', '--seed', '2', '--duration', String(MEASURE_S + 35), '-o', work);
-  const rows = readFileSync(join(work, 'free-wrist.rec.csv'), 'utf8').split('\n').filter((l) => l && !l.startsWith('#') && !l.startsWith('host_ms'));
-  const first = parseFloat(rows[0]);
   const lines = [];
-  for (const row of rows) {
-    const comma = row.indexOf(',');
-    const offset = parseFloat(row.slice(0, comma)) - first;
-    const line = row.slice(comma + 1);
-    lines.push([offset, line + '\r\n']);
-    lines.push([offset + 2.5, line.replace(/^1([12]),/, '2$1,') + '\r\n']);
+  for (const [offset, line] of replayOf(join(work, 'free-wrist.rec.csv'))) {
+    lines.push([offset, line]);
+    lines.push([offset + 2.5, line.replace(/^1([12]),/, '2$1,')]);
   }
   return lines.sort((a, b) => a[0] - b[0]);
 }
@@ -52,16 +41,12 @@ after(async () => {
 
 test(`four sensors at 100 Hz for ${MEASURE_S} s stay smooth and bounded`, { timeout: (MEASURE_S + 60) * 1000 }, async () => {
   const lines = fourSensorReplay();
-  const page = await context.newPage();
-  const source = readFileSync(new URL('./fake-serial.js', import.meta.url), 'utf8');
-  await page.addInitScript(({ source, lines }) => {
-    (0, eval)(source);
-    window.__installFakeSerial({ lines });
+  const page = await pageWithFakeSerial(context, lines, () => {
     window.__longTasks = [];
     new PerformanceObserver((list) => {
       for (const e of list.getEntries()) window.__longTasks.push(e.duration);
     }).observe({ type: 'longtask', buffered: true });
-  }, { source, lines });
+  });
   await page.goto(server.url);
   await page.getByTestId('connect').click();
   for (const id of ['11', '12', '21', '22']) {

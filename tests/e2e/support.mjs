@@ -3,6 +3,8 @@
 // machine needs (root, closed network, fresh profile).
 import { createServer } from 'node:http';
 import { readFile, mkdtemp, mkdir } from 'node:fs/promises';
+import { readFileSync, existsSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
 import { extname, join, normalize } from 'node:path';
 import { tmpdir } from 'node:os';
 import { chromium } from 'playwright-core';
@@ -71,4 +73,36 @@ export async function screenshot(page, name) {
   const path = join(OUTPUT, `${name}.png`);
   await page.screenshot({ path, fullPage: true });
   return path;
+}
+
+/** Runs the native `jointlab` command (release build if there is one). */
+export function jointlab(...args) {
+  const release = join(ROOT, 'target/release/jointlab');
+  const binary = existsSync(release) ? release : join(ROOT, 'target/debug/jointlab');
+  return execFileSync(binary, args, { encoding: 'utf8', maxBuffer: 1 << 28 });
+}
+
+/** A Recording CSV's raw dongle lines with their pace: [[offset_ms, "line\r\n"], ...]. */
+export function replayOf(recordingPath) {
+  const rows = readFileSync(recordingPath, 'utf8')
+    .split('\n')
+    .filter((l) => l && !l.startsWith('#') && !l.startsWith('host_ms'));
+  const first = parseFloat(rows[0]);
+  return rows.map((row) => {
+    const comma = row.indexOf(',');
+    return [parseFloat(row.slice(0, comma)) - first, row.slice(comma + 1) + '\r\n'];
+  });
+}
+
+const fakeSerialSource = readFileSync(new URL('./fake-serial.js', import.meta.url), 'utf8');
+
+/** A new page whose navigator.serial is the stand-in of fake-serial.js, replaying `lines`. */
+export async function pageWithFakeSerial(context, lines, extraInit) {
+  const page = await context.newPage();
+  await page.addInitScript(({ source, lines }) => {
+    (0, eval)(source);
+    window.__installFakeSerial({ lines });
+  }, { source: fakeSerialSource, lines });
+  if (extraInit) await page.addInitScript(extraInit);
+  return page;
 }

@@ -8,7 +8,7 @@ mod common;
 mod native {
     use super::common;
     use criterion::{black_box, Criterion, Throughput};
-    use jointlab_protocol::{recording::Recording, Decoded, LineDecoder};
+    use jointlab_protocol::recording::Recording;
 
     pub fn run() {
         let stream = common::ten_minute_two_sensor_stream();
@@ -16,18 +16,7 @@ mod native {
         let mut group = c.benchmark_group("decode_10min_two_sensors");
         group.throughput(Throughput::Bytes(stream.len() as u64));
         group.bench_function("line_decoder_4k_chunks", |b| {
-            b.iter(|| {
-                let mut decoder = LineDecoder::new();
-                let mut packets = 0u64;
-                for chunk in stream.chunks(4096) {
-                    decoder.feed(black_box(chunk), |d| {
-                        if let Decoded::Packet(p) = d {
-                            packets += u64::from(p.accel[0] as u16 & 1);
-                        }
-                    });
-                }
-                black_box(packets)
-            })
+            b.iter(|| black_box(common::decode_in_chunks(&stream)))
         });
         let csv = {
             let text = String::from_utf8(stream.clone()).unwrap();

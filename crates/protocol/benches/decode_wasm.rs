@@ -8,7 +8,6 @@ mod common;
 #[cfg(target_arch = "wasm32")]
 mod browser {
     use super::common;
-    use jointlab_protocol::{Decoded, LineDecoder};
     use std::hint::black_box;
     use wasm_bindgen_test::{wasm_bindgen_bench, wasm_bindgen_test_configure, Criterion};
 
@@ -19,18 +18,7 @@ mod browser {
         let stream = common::ten_minute_two_sensor_stream();
         eprintln!("input: {} bytes", stream.len());
         c.bench_function("line_decoder_4k_chunks", |b| {
-            b.iter(|| {
-                let mut decoder = LineDecoder::new();
-                let mut packets = 0u64;
-                for chunk in stream.chunks(4096) {
-                    decoder.feed(black_box(chunk), |d| {
-                        if let Decoded::Packet(p) = d {
-                            packets += u64::from(p.accel[0] as u16 & 1);
-                        }
-                    });
-                }
-                black_box(packets)
-            })
+            b.iter(|| black_box(common::decode_in_chunks(&stream)))
         });
     }
 }

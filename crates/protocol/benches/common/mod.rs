@@ -37,3 +37,19 @@ pub fn ten_minute_two_sensor_stream() -> Vec<u8> {
     }
     out
 }
+
+/// Decodes `stream` in 4 KiB chunks, as a serial port hands it over; the
+/// result depends on every packet, so nothing is optimised away.
+pub fn decode_in_chunks(stream: &[u8]) -> u64 {
+    use jointlab_protocol::{Decoded, LineDecoder};
+    let mut decoder = LineDecoder::new();
+    let mut packets = 0u64;
+    for chunk in stream.chunks(4096) {
+        decoder.feed(std::hint::black_box(chunk), |d| {
+            if let Decoded::Packet(p) = d {
+                packets += u64::from(p.accel[0] as u16 & 1);
+            }
+        });
+    }
+    packets
+}
