@@ -2,7 +2,9 @@
 // (requestPort, getPorts, connect/disconnect events; a port with open,
 // readable, writable, close, getInfo). It replays recorded dongle lines at
 // their recorded pace. Installed with Playwright's addInitScript(fn, data):
-// `data.lines` is [[offset_ms, "line\r\n"], ...]. Tests drive it through
+// `data.lines` is [[offset_ms, "line\r\n"], ...]; `data.requestError` and
+// `data.openError` (DOMException names) make the picker or open() fail the
+// way Chrome does. Tests drive it through
 // window.__fakeSerial: unplug(), replug(), and read what the app asked for.
 window.__installFakeSerial = function install(data) {
   // The whole replay as one byte array and a table of line ends: a real
@@ -18,6 +20,7 @@ window.__installFakeSerial = function install(data) {
     ends[i] = end;
   });
   const count = data.lines.length;
+  const { requestError, openError } = data;
   data = null;
   const state = { requestOptions: null, baudRate: null, granted: false, opens: 0, position: 0 };
 
@@ -34,6 +37,7 @@ window.__installFakeSerial = function install(data) {
     async open(options) {
       if (this.readable) throw new DOMException('The port is already open.', 'InvalidStateError');
       if (state.unplugged) throw new DOMException('The device has been lost.', 'NetworkError');
+      if (openError) throw new DOMException('Failed to open serial port.', openError);
       state.baudRate = options.baudRate;
       state.opens += 1;
       const started = performance.now();
@@ -65,6 +69,7 @@ window.__installFakeSerial = function install(data) {
   const serial = new EventTarget();
   serial.requestPort = async (options) => {
     state.requestOptions = options ?? null;
+    if (requestError) throw new DOMException('No port selected by the user.', requestError);
     state.granted = true;
     return port;
   };

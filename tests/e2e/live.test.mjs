@@ -96,3 +96,20 @@ test('without Web Serial the app says which browsers have it, and the demo still
   await page.waitForSelector('[data-testid="sensor-status-11"][data-state="online"]', { timeout: 10000 });
   await page.close();
 });
+
+test('a cancelled picker and a busy port each get a plain message, and nothing freezes', async () => {
+  const cancelled = await pageWithFakeSerial(context, [], null, { requestError: 'NotFoundError' });
+  await cancelled.goto(server.url);
+  await cancelled.getByTestId('connect').click();
+  await cancelled.waitForFunction(() => /No port was chosen/.test(document.querySelector('[data-testid="connection-message"]').textContent));
+  await cancelled.getByTestId('demo').click();
+  await cancelled.waitForSelector('[data-testid="sensor-status-11"][data-state="online"]', { timeout: 10000 });
+  await cancelled.close();
+
+  const busy = await pageWithFakeSerial(context, [], null, { openError: 'InvalidStateError' });
+  await busy.goto(server.url);
+  await busy.getByTestId('connect').click();
+  await busy.waitForFunction(() => /could not be opened/.test(document.querySelector('[data-testid="connection-message"]').textContent));
+  assert.match(await busy.getByTestId('connection-message').textContent(), /in use by another program or tab, or permission was refused/);
+  await busy.close();
+});

@@ -97,12 +97,12 @@ export function replayOf(recordingPath) {
 const fakeSerialSource = readFileSync(new URL('./fake-serial.js', import.meta.url), 'utf8');
 
 /** A new page whose navigator.serial is the stand-in of fake-serial.js, replaying `lines`. */
-export async function pageWithFakeSerial(context, lines, extraInit) {
+export async function pageWithFakeSerial(context, lines, extraInit, errors = {}) {
   const page = await context.newPage();
-  await page.addInitScript(({ source, lines }) => {
+  await page.addInitScript(({ source, lines, errors }) => {
     (0, eval)(source);
-    window.__installFakeSerial({ lines });
-  }, { source: fakeSerialSource, lines });
+    window.__installFakeSerial({ lines, ...errors });
+  }, { source: fakeSerialSource, lines, errors });
   if (extraInit) await page.addInitScript(extraInit);
   return page;
 }
