@@ -8,6 +8,11 @@ source scripts/env.sh
 
 step() { printf '\n\033[1m== %s\033[0m\n' "$*"; }
 
+# Everything printed is also kept, to count the tests at the end.
+log=$(mktemp)
+trap 'rm -f "$log"' EXIT
+exec > >(tee "$log") 2>&1
+
 step "format and lints"
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
@@ -36,3 +41,11 @@ node --test --test-concurrency=1 tests/e2e/
 
 step "fuzz the decoder and the Recording CSV reader (${FUZZ_SECONDS:=30} s each)"
 scripts/fuzz.sh "$FUZZ_SECONDS"
+
+# One closing line for the whole run: cargo's and node's test counts added up.
+passed=$(grep -aoE 'test result: [a-zA-Z]+\. [0-9]+ passed' "$log" | awk '{s += $4} END {print s + 0}')
+failed=$(grep -aoE '[0-9]+ failed;' "$log" | awk '{s += $1} END {print s + 0}')
+node_passed=$(grep -aoE '^# pass [0-9]+' "$log" | awk '{s += $3} END {print s + 0}')
+node_failed=$(grep -aoE '^# fail [0-9]+' "$log" | awk '{s += $3} END {print s + 0}')
+echo
+echo "summary: $((passed + node_passed)) passed, $((failed + node_failed)) failed"
