@@ -1,29 +1,18 @@
 // The Live page in a real browser: the demo, and a fake navigator.serial
 // replaying a simulated recording at real speed.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdtempSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { serveDist, launchBrowser, screenshot, jointlab, replayOf, pageWithFakeSerial } from './support.mjs';
+import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial } from './support.mjs';
 
-let server;
-let context;
+const app = useServedApp();
 const work = mkdtempSync(join(tmpdir(), 'jointlab-live-'));
 
-before(async () => {
-  server = await serveDist();
-  context = await launchBrowser();
-});
-
-after(async () => {
-  await context?.close();
-  await server?.close();
-});
-
 test('the demo streams simulated sensors through the decoder', async () => {
-  const page = await context.newPage();
-  await page.goto(server.url);
+  const page = await app.context.newPage();
+  await page.goto(app.server.url);
   await page.getByTestId('demo').click();
   for (const id of ['11', '12']) {
     await page.waitForSelector(`[data-testid="sensor-status-${id}"][data-state="online"]`, { timeout: 10000 });
@@ -49,8 +38,8 @@ test('a replayed dongle stream: states, angle agreeing with the command line, un
       .map((l) => l.split(',').map(Number))
       .map(([t, flexion]) => [t.toFixed(3), flexion]),
   );
-  const page = await pageWithFakeSerial(context, replayOf(recording));
-  await page.goto(server.url);
+  const page = await pageWithFakeSerial(app.context, replayOf(recording));
+  await page.goto(app.server.url);
   await page.getByTestId('connect').click();
   await page.waitForSelector('[data-testid="sensor-status-11"][data-state="online"]', { timeout: 5000 });
   await page.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 5000 });
@@ -84,11 +73,11 @@ test('a replayed dongle stream: states, angle agreeing with the command line, un
 });
 
 test('without Web Serial the app says which browsers have it, and the demo still works', async () => {
-  const page = await context.newPage();
+  const page = await app.context.newPage();
   await page.addInitScript(() => {
     Object.defineProperty(Navigator.prototype, 'serial', { get: () => undefined, configurable: true });
   });
-  await page.goto(server.url);
+  await page.goto(app.server.url);
   await page.getByTestId('connect').click();
   await page.waitForFunction(() => /Chrome/.test(document.querySelector('[data-testid="connection-message"]').textContent));
   assert.match(await page.getByTestId('connection-message').textContent(), /Edge/);
@@ -98,16 +87,16 @@ test('without Web Serial the app says which browsers have it, and the demo still
 });
 
 test('a cancelled picker and a busy port each get a plain message, and nothing freezes', async () => {
-  const cancelled = await pageWithFakeSerial(context, [], null, { requestError: 'NotFoundError' });
-  await cancelled.goto(server.url);
+  const cancelled = await pageWithFakeSerial(app.context, [], null, { requestError: 'NotFoundError' });
+  await cancelled.goto(app.server.url);
   await cancelled.getByTestId('connect').click();
   await cancelled.waitForFunction(() => /No port was chosen/.test(document.querySelector('[data-testid="connection-message"]').textContent));
   await cancelled.getByTestId('demo').click();
   await cancelled.waitForSelector('[data-testid="sensor-status-11"][data-state="online"]', { timeout: 10000 });
   await cancelled.close();
 
-  const busy = await pageWithFakeSerial(context, [], null, { openError: 'InvalidStateError' });
-  await busy.goto(server.url);
+  const busy = await pageWithFakeSerial(app.context, [], null, { openError: 'InvalidStateError' });
+  await busy.goto(app.server.url);
   await busy.getByTestId('connect').click();
   await busy.waitForFunction(() => /could not be opened/.test(document.querySelector('[data-testid="connection-message"]').textContent));
   assert.match(await busy.getByTestId('connection-message').textContent(), /in use by another program or tab, or permission was refused/);

@@ -6,16 +6,15 @@
 // virtual machine (4 in a minute, 50-65 ms), so that count is reported, not
 // asserted; a freeze (a task over 250 ms) fails the test.
 // Figures go to test-output/performance.json.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { writeFileSync, mkdtempSync, mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { serveDist, launchBrowser, OUTPUT, jointlab, replayOf, pageWithFakeSerial } from './support.mjs';
+import { useServedApp, OUTPUT, jointlab, replayOf, pageWithFakeSerial } from './support.mjs';
 
 const MEASURE_S = Number(process.env.PERF_SECONDS ?? 60);
-let server;
-let context;
+const app = useServedApp();
 
 /** Four sensors: a simulated pair (11, 12) and the same pair again as 21, 22. */
 function fourSensorReplay() {
@@ -29,30 +28,20 @@ function fourSensorReplay() {
   return lines.sort((a, b) => a[0] - b[0]);
 }
 
-before(async () => {
-  server = await serveDist();
-  context = await launchBrowser();
-});
-
-after(async () => {
-  await context?.close();
-  await server?.close();
-});
-
 test(`four sensors at 100 Hz for ${MEASURE_S} s stay smooth and bounded`, { timeout: (MEASURE_S + 60) * 1000 }, async () => {
   const lines = fourSensorReplay();
-  const page = await pageWithFakeSerial(context, lines, () => {
+  const page = await pageWithFakeSerial(app.context, lines, () => {
     window.__longTasks = [];
     new PerformanceObserver((list) => {
       for (const e of list.getEntries()) window.__longTasks.push(e.duration);
     }).observe({ type: 'longtask', buffered: true });
   });
-  await page.goto(server.url);
+  await page.goto(app.server.url);
   await page.getByTestId('connect').click();
   for (const id of ['11', '12', '21', '22']) {
     await page.waitForSelector(`[data-testid="sensor-status-${id}"][data-state="online"]`, { timeout: 10000 });
   }
-  const cdp = await context.newCDPSession(page);
+  const cdp = await app.context.newCDPSession(page);
   await cdp.send('Performance.enable');
   const sample = async () => {
     await cdp.send('HeapProfiler.collectGarbage');

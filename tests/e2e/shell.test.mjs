@@ -1,26 +1,15 @@
 // The release build renders its shell and navigates, in a real browser.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { serveDist, launchBrowser, screenshot } from './support.mjs';
+import { useServedApp, screenshot } from './support.mjs';
 
-let server;
-let context;
-
-before(async () => {
-  server = await serveDist();
-  context = await launchBrowser();
-});
-
-after(async () => {
-  await context?.close();
-  await server?.close();
-});
+const app = useServedApp();
 
 test('the shell renders with its title and navigation', async () => {
-  const page = await context.newPage();
+  const page = await app.context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
-  await page.goto(server.url);
+  await page.goto(app.server.url);
   await page.getByTestId('app-title').waitFor();
   assert.equal(await page.getByTestId('app-title').textContent(), 'JointLab');
   for (const slug of ['patients', 'live', 'trials', 'settings', 'about']) {
@@ -31,8 +20,8 @@ test('the shell renders with its title and navigation', async () => {
 });
 
 test('navigation switches pages and About shows the build', async () => {
-  const page = await context.newPage();
-  await page.goto(server.url);
+  const page = await app.context.newPage();
+  await page.goto(app.server.url);
   await page.getByTestId('page-live').waitFor();
 
   await page.getByTestId('nav-patients').click();

@@ -8,6 +8,7 @@ import { execFileSync } from 'node:child_process';
 import { extname, join, normalize } from 'node:path';
 import { tmpdir } from 'node:os';
 import { chromium } from 'playwright-core';
+import { before, after } from 'node:test';
 
 export const ROOT = new URL('../../', import.meta.url).pathname;
 export const DIST = join(ROOT, 'dist');
@@ -105,4 +106,21 @@ export async function pageWithFakeSerial(context, lines, extraInit, errors = {})
   }, { source: fakeSerialSource, lines, errors });
   if (extraInit) await page.addInitScript(extraInit);
   return page;
+}
+
+/**
+ * Serves dist/ and launches Chromium before the file's tests, closes both
+ * after; returns the object that holds them (`server`, `context`).
+ */
+export function useServedApp() {
+  const env = {};
+  before(async () => {
+    env.server = await serveDist();
+    env.context = await launchBrowser();
+  });
+  after(async () => {
+    await env.context?.close();
+    await env.server?.close();
+  });
+  return env;
 }

@@ -66,20 +66,17 @@ fn fast_v1(line: &[u8]) -> Option<Packet> {
         let value = if negative { -magnitude } else { magnitude };
         *slot = i16::try_from(value).ok()?;
     }
-    let [timestamp_ms, ax, ay, az, gx, gy, gz, mx, my, mz] = values;
-    Some(Packet {
-        id,
-        timestamp_ms,
-        accel: [ax, ay, az],
-        gyro: [gx, gy, gz],
-        mag: [mx, my, mz],
-        status: None,
-    })
+    Some(Packet::from_fields(id, values, None))
+}
+
+/// Printable ASCII only (space to `~`): no binary noise, NUL or control bytes.
+fn is_printable(bytes: &[u8]) -> bool {
+    bytes.iter().all(|b| (0x20..0x7f).contains(b))
 }
 
 /// The general parser: v2 lines, and the exact reason a line is malformed.
 fn classify(line: &[u8]) -> Result<Packet, Malformed> {
-    if line.iter().any(|&b| !(0x20..0x7f).contains(&b)) {
+    if !is_printable(line) {
         return Err(Malformed::NonAscii);
     }
     let mut fields: [&[u8]; V2_FIELDS] = [&[]; V2_FIELDS];
@@ -104,11 +101,7 @@ pub fn parse_v1_fields(fields: &[&[u8]]) -> Result<Packet, Malformed> {
     if fields.len() != V1_FIELDS {
         return Err(Malformed::FieldCount);
     }
-    if fields
-        .iter()
-        .flat_map(|f| f.iter())
-        .any(|&b| !(0x20..0x7f).contains(&b))
-    {
+    if !fields.iter().all(|f| is_printable(f)) {
         return Err(Malformed::NonAscii);
     }
     parse_v1(fields)
@@ -116,21 +109,17 @@ pub fn parse_v1_fields(fields: &[&[u8]]) -> Result<Packet, Malformed> {
 
 fn parse_v1(fields: &[&[u8]]) -> Result<Packet, Malformed> {
     let id = SensorId::parse(fields[0]).ok_or(Malformed::BadId)?;
-    let [timestamp_ms, ax, ay, az, gx, gy, gz, mx, my, mz] = parse_i16_fields(&fields[1..])?;
-    Ok(Packet {
+    Ok(Packet::from_fields(
         id,
-        timestamp_ms,
-        accel: [ax, ay, az],
-        gyro: [gx, gy, gz],
-        mag: [mx, my, mz],
-        status: None,
-    })
+        parse_i16_fields(&fields[1..])?,
+        None,
+    ))
 }
 
 fn parse_v2(fields: &[&[u8]; V2_FIELDS]) -> Result<Packet, Malformed> {
     let id = SensorId::parse(fields[1]).ok_or(Malformed::BadId)?;
     let sequence = parse_unsigned(fields[2], u64::from(u16::MAX))? as u16;
-    let [timestamp_ms, ax, ay, az, gx, gy, gz, mx, my, mz] = parse_i16_fields(&fields[3..13])?;
+    let values = parse_i16_fields(&fields[3..13])?;
     let battery = parse_unsigned(fields[13], 255)? as u8;
     let flags = parse_unsigned(fields[14], 255)? as u8;
     let crc = parse_hex16(fields[15]).ok_or(Malformed::NotANumber)?;
@@ -139,18 +128,12 @@ fn parse_v2(fields: &[&[u8]; V2_FIELDS]) -> Result<Packet, Malformed> {
         BATTERY_UNKNOWN => None,
         _ => return Err(Malformed::OutOfRange),
     };
-    let packet = Packet {
-        id,
-        timestamp_ms,
-        accel: [ax, ay, az],
-        gyro: [gx, gy, gz],
-        mag: [mx, my, mz],
-        status: Some(Status {
-            sequence,
-            battery_percent,
-            flags,
-        }),
+    let status = Status {
+        sequence,
+        battery_percent,
+        flags,
     };
+    let packet = Packet::from_fields(id, values, Some(status));
     let expected = RadioPacket::from_packet(&packet)
         .ok_or(Malformed::OutOfRange)?
         .crc();

@@ -86,6 +86,22 @@ pub struct Packet {
     pub status: Option<Status>,
 }
 
+impl Packet {
+    /// A packet from its values in the order the lines carry them:
+    /// timestamp, accelerometer x y z, gyroscope x y z, magnetometer x y z.
+    pub fn from_fields(id: SensorId, fields: [i16; 10], status: Option<Status>) -> Self {
+        let [timestamp_ms, ax, ay, az, gx, gy, gz, mx, my, mz] = fields;
+        Self {
+            id,
+            timestamp_ms,
+            accel: [ax, ay, az],
+            gyro: [gx, gy, gz],
+            mag: [mx, my, mz],
+            status,
+        }
+    }
+}
+
 /// Counts per physical unit. Defaults are the MPU-9150 at its smallest
 /// ranges, as the thesis used it (±2 g, ±250 deg/s).
 #[derive(Clone, Copy, Debug, PartialEq)]

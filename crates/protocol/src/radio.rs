@@ -79,22 +79,14 @@ impl RadioPacket {
         }
         let id = SensorId::from_number(bytes[1]).ok_or(RadioError::BadId)?;
         let word = |i: usize| i16::from_le_bytes([bytes[i], bytes[i + 1]]);
-        let mut values = [0i16; 9];
-        for (k, v) in values.iter_mut().enumerate() {
-            *v = word(6 + 2 * k);
-        }
-        Ok(Packet {
-            id,
-            timestamp_ms: word(4),
-            accel: [values[0], values[1], values[2]],
-            gyro: [values[3], values[4], values[5]],
-            mag: [values[6], values[7], values[8]],
-            status: Some(Status {
-                sequence: u16::from_le_bytes([bytes[2], bytes[3]]),
-                battery_percent: (bytes[24] <= 100).then_some(bytes[24]),
-                flags: bytes[25],
-            }),
-        })
+        // Timestamp (bytes 4..6), then the nine values: the lines' field order.
+        let fields: [i16; 10] = core::array::from_fn(|k| word(4 + 2 * k));
+        let status = Status {
+            sequence: u16::from_le_bytes([bytes[2], bytes[3]]),
+            battery_percent: (bytes[24] <= 100).then_some(bytes[24]),
+            flags: bytes[25],
+        };
+        Ok(Packet::from_fields(id, fields, Some(status)))
     }
 
     pub fn as_bytes(&self) -> &[u8; LEN] {

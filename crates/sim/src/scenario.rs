@@ -97,14 +97,10 @@ pub const STILL_START_S: f64 = 5.0;
 const HAND_ID: u8 = 11;
 const FOREARM_ID: u8 = 12;
 
-/// Hand and forearm sensors with the given mounts, IMU model and link.
-fn sensors(
-    seed: u64,
-    hand: Mount,
-    forearm: Mount,
-    imu: ImuModel,
-    link: LinkModel,
-) -> Vec<SensorSetup> {
+/// Hand and forearm sensors with the given mounts and IMU model, on a
+/// typical clinic-room link (the link of a scenario can be changed on its
+/// [`Setup`] before simulating).
+fn sensors(seed: u64, hand: Mount, forearm: Mount, imu: ImuModel) -> Vec<SensorSetup> {
     let mut rng = SimRng::new(seed, 1);
     [
         (HAND_ID, Body::Hand, hand),
@@ -117,9 +113,14 @@ fn sensors(
         mount,
         imu,
         clock: ClockModel::random(&mut rng, 50.0),
-        link,
+        link: LinkModel::TYPICAL,
     })
     .collect()
+}
+
+/// [`sensors`] with typical units.
+fn typical_sensors(seed: u64, hand: Mount, forearm: Mount) -> Vec<SensorSetup> {
+    sensors(seed, hand, forearm, ImuModel::TYPICAL)
 }
 
 fn at(offset_m: DVec3) -> Mount {
@@ -178,13 +179,7 @@ fn pan_tilt(seed: u64, pause_s: f64) -> Setup {
             "pan-tilt-125ms"
         },
         motion,
-        sensors: sensors(
-            seed,
-            at(DVec3::new(0.0, 0.0, 0.03)),
-            at(DVec3::ZERO),
-            ImuModel::TYPICAL,
-            LinkModel::TYPICAL,
-        ),
+        sensors: typical_sensors(seed, at(DVec3::new(0.0, 0.0, 0.03)), at(DVec3::ZERO)),
         garbage_at_connect: true,
     }
 }
@@ -215,7 +210,7 @@ fn two_steppers(seed: u64, name: &'static str, speed_dps: f64, direction: f64) -
     Setup {
         name,
         motion,
-        sensors: sensors(seed, arm, arm, ImuModel::TYPICAL, LinkModel::TYPICAL),
+        sensors: typical_sensors(seed, arm, arm),
         garbage_at_connect: true,
     }
 }
@@ -271,13 +266,7 @@ fn precise(seed: u64) -> Setup {
     Setup {
         name: "precise",
         motion,
-        sensors: sensors(
-            seed,
-            at(DVec3::new(-0.142, 0.0, 0.0)),
-            at(DVec3::ZERO),
-            ImuModel::TYPICAL,
-            LinkModel::TYPICAL,
-        ),
+        sensors: typical_sensors(seed, at(DVec3::new(-0.142, 0.0, 0.0)), at(DVec3::ZERO)),
         garbage_at_connect: true,
     }
 }
@@ -341,7 +330,7 @@ fn fixed_angle(seed: u64, angle_deg: f64) -> Setup {
     Setup {
         name: "fixed-angle",
         motion,
-        sensors: sensors(seed, hand, forearm, ImuModel::TYPICAL, LinkModel::TYPICAL),
+        sensors: typical_sensors(seed, hand, forearm),
         garbage_at_connect: true,
     }
 }
@@ -475,7 +464,7 @@ fn free_wrist(seed: u64, kind: FreeWrist) -> Setup {
             "free-wrist"
         },
         motion: boxed(duration, poses),
-        sensors: sensors(seed, hand, forearm, imu, LinkModel::TYPICAL),
+        sensors: sensors(seed, hand, forearm, imu),
         garbage_at_connect: true,
     }
 }
@@ -491,13 +480,7 @@ fn table_calibration(seed: u64) -> Setup {
     Setup {
         name: "table-calibration",
         motion,
-        sensors: sensors(
-            seed,
-            at(DVec3::ZERO),
-            at(DVec3::ZERO),
-            ImuModel::TYPICAL,
-            LinkModel::TYPICAL,
-        ),
+        sensors: typical_sensors(seed, at(DVec3::ZERO), at(DVec3::ZERO)),
         garbage_at_connect: true,
     }
 }
@@ -542,13 +525,7 @@ fn six_face(seed: u64) -> Setup {
     Setup {
         name: "six-face",
         motion,
-        sensors: sensors(
-            seed,
-            at(DVec3::ZERO),
-            at(DVec3::ZERO),
-            ImuModel::TYPICAL,
-            LinkModel::TYPICAL,
-        ),
+        sensors: typical_sensors(seed, at(DVec3::ZERO), at(DVec3::ZERO)),
         garbage_at_connect: true,
     }
 }
@@ -581,7 +558,7 @@ fn session_60min(seed: u64) -> Setup {
     Setup {
         name: "session-60min",
         motion,
-        sensors: sensors(seed, hand, forearm, ImuModel::TYPICAL, LinkModel::TYPICAL),
+        sensors: typical_sensors(seed, hand, forearm),
         garbage_at_connect: true,
     }
 }

@@ -13,6 +13,31 @@
 
 use alloc::vec::Vec;
 
+/// The gyroscope increment over `dt_s`, with the data-drop protection:
+/// zero across an interval longer than `max_gap_ms`.
+pub fn increment_deg(rate_dps: f64, dt_s: f64, max_gap_ms: f64) -> f64 {
+    if dt_s * 1000.0 > max_gap_ms {
+        0.0
+    } else {
+        rate_dps * dt_s
+    }
+}
+
+/// One step of eqs. 5.4 to 5.6: the next filtered angle from the previous
+/// one, the gyroscope increment, and the accelerometer's angle now.
+pub fn complementary_step(previous_deg: f64, increment_deg: f64, accel_deg: f64) -> f64 {
+    let discrepancy = (accel_deg - previous_deg).abs();
+    if increment_deg.abs() > discrepancy {
+        return accel_deg;
+    }
+    let h = if discrepancy > 0.0 {
+        0.95 + 0.05 * increment_deg.abs() / discrepancy
+    } else {
+        0.95
+    };
+    h * (previous_deg + increment_deg) + (1.0 - h) * accel_deg
+}
+
 /// Filters one plane; all slices are per sample, `time_s` the sensor's own time.
 pub fn complementary_filter(
     accel_deg: &[f64],
@@ -27,25 +52,8 @@ pub fn complementary_filter(
     };
     out.push(first);
     for k in 1..n {
-        let previous = out[k - 1];
-        let dt = time_s[k] - time_s[k - 1];
-        let increment = if dt * 1000.0 > max_gap_ms {
-            0.0
-        } else {
-            rate_dps[k] * dt
-        };
-        let discrepancy = (accel_deg[k] - previous).abs();
-        let next = if increment.abs() > discrepancy {
-            accel_deg[k]
-        } else {
-            let h = if discrepancy > 0.0 {
-                0.95 + 0.05 * increment.abs() / discrepancy
-            } else {
-                0.95
-            };
-            h * (previous + increment) + (1.0 - h) * accel_deg[k]
-        };
-        out.push(next);
+        let increment = increment_deg(rate_dps[k], time_s[k] - time_s[k - 1], max_gap_ms);
+        out.push(complementary_step(out[k - 1], increment, accel_deg[k]));
     }
     out
 }

@@ -14,16 +14,27 @@ pub struct PlaneAngles {
     pub zy_deg: f64,
 }
 
+/// Eq. 5.2 for one sample.
+pub fn plane_angles([x, y, z]: [f64; 3]) -> PlaneAngles {
+    PlaneAngles {
+        zx_deg: libm::atan2(z, x).to_degrees(),
+        yx_deg: libm::atan2(y, x).to_degrees(),
+        zy_deg: libm::atan2(z, y).to_degrees(),
+    }
+}
+
 /// Eq. 5.2 for every sample.
 pub fn projected_angles(accel_g: &[[f64; 3]]) -> Vec<PlaneAngles> {
-    accel_g
-        .iter()
-        .map(|&[x, y, z]| PlaneAngles {
-            zx_deg: libm::atan2(z, x).to_degrees(),
-            yx_deg: libm::atan2(y, x).to_degrees(),
-            zy_deg: libm::atan2(z, y).to_degrees(),
-        })
-        .collect()
+    accel_g.iter().map(|&a| plane_angles(a)).collect()
+}
+
+/// The sign-flip rule for one sample, given the previous (corrected) one.
+pub fn fix_sign_flip(previous_deg: f64, angle_deg: f64, threshold_deg: f64) -> f64 {
+    if (angle_deg - previous_deg).abs() > threshold_deg {
+        -angle_deg
+    } else {
+        angle_deg
+    }
 }
 
 /// The sign-flip rule, in place: when a sample differs from the one before
@@ -31,9 +42,7 @@ pub fn projected_angles(accel_g: &[[f64; 3]]) -> Vec<PlaneAngles> {
 /// sample as already corrected (the thesis rewrites the series as it goes).
 pub fn fix_sign_flips(angles_deg: &mut [f64], threshold_deg: f64) {
     for n in 1..angles_deg.len() {
-        if (angles_deg[n] - angles_deg[n - 1]).abs() > threshold_deg {
-            angles_deg[n] = -angles_deg[n];
-        }
+        angles_deg[n] = fix_sign_flip(angles_deg[n - 1], angles_deg[n], threshold_deg);
     }
 }
 

@@ -9,12 +9,17 @@
 
 use alloc::vec::Vec;
 
+/// Eq. 5.3 for the middle of five consecutive samples `[t-2, t-1, t, t+1, t+2]`.
+pub fn smooth_centre(w: [f64; 5]) -> f64 {
+    0.5 * w[2] + 0.3 * (w[3] + w[1]) - 0.05 * (w[4] + w[0])
+}
+
 /// Smooths one axis.
 pub fn savitzky_golay_5(w: &[f64]) -> Vec<f64> {
     let n = w.len();
     let at = |i: isize| w[i.clamp(0, n as isize - 1) as usize];
     (0..n as isize)
-        .map(|t| 0.5 * at(t) + 0.3 * (at(t + 1) + at(t - 1)) - 0.05 * (at(t + 2) + at(t - 2)))
+        .map(|t| smooth_centre([at(t - 2), at(t - 1), at(t), at(t + 1), at(t + 2)]))
         .collect()
 }
 

@@ -3,10 +3,10 @@
 //!
 //! It is the offline algorithm step for step, with two differences forced by
 //! causality, both documented here:
-//! - the static drift is the mean of the samples so far until the offline
-//!   method's windows (4 x 100 samples) are complete, then fixed at exactly
-//!   the offline value; so after the first 4 s (and the filter's short
-//!   memory) the output equals the offline output;
+//! - the static drift is the offline drift average ([`super::drift`]) of
+//!   the samples so far, until its windows (4 x 100 samples) are complete;
+//!   from then on it is exactly the offline value, so after the first 4 s
+//!   (and the filter's short memory) the output equals the offline output;
 //! - each output waits for two later gyroscope samples (the centred
 //!   Savitzky-Golay filter: 20 ms at 100 Hz) and for the first forearm
 //!   sample at or after it (the next-point interpolation).
@@ -15,9 +15,10 @@
 //! `dt`), `aligned_ms` the common time base (for the interpolation), and
 //! `time_s` the contract's output time, passed through.
 
-use super::ThesisParams;
+use super::{complementary, drift, projection, savgol, ThesisParams};
 use crate::output::AngleSample;
 use alloc::collections::VecDeque;
+use alloc::vec::Vec;
 
 /// One raw sample, in units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -42,13 +43,12 @@ pub struct PlaneSample {
 #[derive(Clone, Debug)]
 pub struct SensorFilter {
     params: ThesisParams,
-    drift_sum: [f64; 3],
-    drift_count: usize,
-    drift_windows: [[f64; 3]; 16],
-    drift_fixed: Option<[f64; 3]>,
+    /// Gyroscope samples kept until the drift windows are complete.
+    drift_samples: Vec<[f64; 3]>,
+    drift: [f64; 3],
+    drift_fixed: bool,
     /// The last five raw samples (with their output times), oldest first.
     window: VecDeque<(StreamSample, f64)>,
-    seen: usize,
     state: Option<FilterState>,
 }
 
@@ -65,12 +65,10 @@ impl SensorFilter {
     pub fn new(params: ThesisParams) -> Self {
         Self {
             params,
-            drift_sum: [0.0; 3],
-            drift_count: 0,
-            drift_windows: [[0.0; 3]; 16],
-            drift_fixed: None,
+            drift_samples: Vec::new(),
+            drift: [0.0; 3],
+            drift_fixed: false,
             window: VecDeque::with_capacity(6),
-            seen: 0,
             state: None,
         }
     }
@@ -90,7 +88,6 @@ impl SensorFilter {
             self.window.push_back((sample, time_s));
         }
         self.window.push_back((sample, time_s));
-        self.seen += 1;
         if self.window.len() > 5 {
             self.window.pop_front();
         }
@@ -117,57 +114,31 @@ impl SensorFilter {
         out
     }
 
-    fn drift(&self) -> [f64; 3] {
-        self.drift_fixed.unwrap_or_else(|| {
-            let n = self.drift_count.max(1) as f64;
-            self.drift_sum.map(|s| s / n)
-        })
-    }
-
     fn note_drift(&mut self, sample: &StreamSample) {
-        if self.drift_fixed.is_some() {
+        if self.drift_fixed {
             return;
         }
         let p = &self.params;
-        let len = p.drift_window_samples.max(1);
-        let stride = len + p.drift_gap;
-        let index = self.seen;
-        let windows = p.drift_windows.min(self.drift_windows.len());
-        if index >= p.drift_start {
-            let offset = index - p.drift_start;
-            let (window, within) = (offset / stride, offset % stride);
-            if window < windows && within < len {
-                for k in 0..3 {
-                    self.drift_windows[window][k] += sample.gyro_dps[k];
-                    self.drift_sum[k] += sample.gyro_dps[k];
-                }
-                self.drift_count += 1;
-                if window == windows - 1 && within == len - 1 {
-                    let mut fixed = [0.0; 3];
-                    for w in &self.drift_windows[..windows] {
-                        for k in 0..3 {
-                            fixed[k] += w[k] / len as f64 / windows as f64;
-                        }
-                    }
-                    self.drift_fixed = Some(fixed);
-                }
-            }
+        let stride = p.drift_window_samples + p.drift_gap;
+        let needed =
+            p.drift_start + p.drift_windows.saturating_sub(1) * stride + p.drift_window_samples;
+        self.drift_samples.push(sample.gyro_dps);
+        self.drift = drift::static_drift(&self.drift_samples, p);
+        if self.drift_samples.len() >= needed {
+            self.drift_fixed = true;
+            self.drift_samples = Vec::new();
         }
     }
 
     fn filter_centre(&mut self) -> PlaneSample {
         let w: [(StreamSample, f64); 5] = core::array::from_fn(|i| self.window[i]);
-        let drift = self.drift();
-        let smooth = |k: usize| {
-            0.5 * w[2].0.gyro_dps[k] + 0.3 * (w[3].0.gyro_dps[k] + w[1].0.gyro_dps[k])
-                - 0.05 * (w[4].0.gyro_dps[k] + w[0].0.gyro_dps[k])
-                - drift[k]
-        };
+        let drift = self.drift;
+        let smooth = |k: usize| savgol::smooth_centre(w.map(|(s, _)| s.gyro_dps[k])) - drift[k];
         let (centre, time_s) = w[2];
-        let [x, y, z] = centre.accel_g;
-        let mut plane_y = libm::atan2(z, x).to_degrees();
-        let mut plane_z = -libm::atan2(y, x).to_degrees();
-        let threshold = self.params.sign_flip_threshold_deg;
+        let planes = projection::plane_angles(centre.accel_g);
+        // The flexion plane (x-z) and, as in the offline form, the deviation plane turned to match the z rate.
+        let (plane_y, plane_z) = (planes.zx_deg, -planes.yx_deg);
+        let p = &self.params;
         let next = match self.state {
             None => FilterState {
                 own_ms: centre.own_ms,
@@ -177,27 +148,14 @@ impl SensorFilter {
                 sigma_z: plane_z,
             },
             Some(s) => {
-                if (plane_y - s.plane_y).abs() > threshold {
-                    plane_y = -plane_y;
-                }
-                if (plane_z - s.plane_z).abs() > threshold {
-                    plane_z = -plane_z;
-                }
+                let plane_y =
+                    projection::fix_sign_flip(s.plane_y, plane_y, p.sign_flip_threshold_deg);
+                let plane_z =
+                    projection::fix_sign_flip(s.plane_z, plane_z, p.sign_flip_threshold_deg);
                 let dt = (centre.own_ms - s.own_ms) / 1000.0;
-                let gap = dt * 1000.0 > self.params.max_gap_ms;
                 let step = |sigma: f64, plane: f64, rate: f64| {
-                    let increment = if gap { 0.0 } else { rate * dt };
-                    let discrepancy = (plane - sigma).abs();
-                    if increment.abs() > discrepancy {
-                        plane
-                    } else {
-                        let h = if discrepancy > 0.0 {
-                            0.95 + 0.05 * increment.abs() / discrepancy
-                        } else {
-                            0.95
-                        };
-                        h * (sigma + increment) + (1.0 - h) * plane
-                    }
+                    let increment = complementary::increment_deg(rate, dt, p.max_gap_ms);
+                    complementary::complementary_step(sigma, increment, plane)
                 };
                 FilterState {
                     own_ms: centre.own_ms,
