@@ -336,6 +336,12 @@ impl<W: fmt::Write> RecordingWriter<W> {
         Ok(Self { out })
     }
 
+    /// Writes rows only, to append to a recording already begun (the app
+    /// stores a trial as chunks of rows; metadata and header come at export).
+    pub fn rows_only(out: W) -> Self {
+        Self { out }
+    }
+
     pub fn write_row(&mut self, row: &Row) -> fmt::Result {
         if let Some(host_ms) = row.host_ms {
             // Shortest text that reads back to the same f64; exponent form

@@ -1,0 +1,146 @@
+//! A stored trial back into one piece: its metadata lines and its chunks
+//! in order. The Recording CSV export is this text as is, so it holds the
+//! rows exactly as they were stored.
+
+use crate::model::{Chunk, Trial};
+use jointlab_protocol::recording::{Metadata, Recording, RecordingError, HEADER};
+use std::fmt::Write;
+
+/// What the export says about who and when.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Disclosure {
+    /// Names and wall-clock dates go out only when this is set; otherwise
+    /// the study code and times relative to the trial's start only.
+    pub identifying: bool,
+}
+
+/// Identifying details a file may carry on opt-in.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Identity {
+    pub name: Option<String>,
+    pub birth_date: Option<String>,
+    /// The trial's start, `YYYY-MM-DDTHH:MM:SSZ`.
+    pub started_at: Option<String>,
+}
+
+/// Why the stored chunks do not make a whole trial.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum AssembleError {
+    /// Chunk `seq` is missing (the record says there are `expected`).
+    MissingChunk {
+        seq: u32,
+        expected: u32,
+    },
+    Format(RecordingError),
+}
+
+impl std::fmt::Display for AssembleError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            AssembleError::MissingChunk { seq, expected } => {
+                write!(f, "chunk {seq} of {expected} is missing from the store")
+            }
+            AssembleError::Format(e) => write!(f, "stored rows do not read back: {e}"),
+        }
+    }
+}
+
+/// The trial's metadata lines: the contract's keys first, then the study's,
+/// then an imported file's own (unknown keys kept).
+pub fn metadata(
+    trial: &Trial,
+    patient_code: &str,
+    disclosure: Disclosure,
+    identity: &Identity,
+) -> Metadata {
+    let mut m = Metadata::default();
+    for (key, value) in &trial.metadata {
+        m.set(key, value);
+    }
+    if let Some(hand) = &trial.hand {
+        m.set("hand", hand);
+    }
+    if let Some(forearm) = &trial.forearm {
+        m.set("forearm", forearm);
+    }
+    m.set("patient", one_line(patient_code));
+    m.set("trial_type", one_line(&trial.trial_type));
+    m.set("status", trial.status.label());
+    if trial.was_interrupted {
+        m.set("interrupted", "true");
+    }
+    for gap in &trial.gaps {
+        m.set("gap", format!("{:.3}s+{:.3}s", gap.at_s, gap.length_s));
+    }
+    if !trial.notes.trim().is_empty() {
+        m.set("notes", one_line(&trial.notes));
+    }
+    if disclosure.identifying {
+        if let Some(name) = &identity.name {
+            m.set("patient_name", one_line(name));
+        }
+        if let Some(date) = &identity.birth_date {
+            m.set("birth_date", date);
+        }
+        if let Some(at) = &identity.started_at {
+            m.set("started_at", at);
+        }
+    }
+    m
+}
+
+/// Metadata values are one line each.
+fn one_line(text: &str) -> String {
+    text.split(['\r', '\n']).collect::<Vec<_>>().join(" ")
+}
+
+/// The chunks in `seq` order, checked against the trial record.
+pub fn ordered<'a>(trial: &Trial, chunks: &'a [Chunk]) -> Result<Vec<&'a Chunk>, AssembleError> {
+    let mut sorted: Vec<&Chunk> = chunks.iter().collect();
+    sorted.sort_by_key(|c| c.seq);
+    for (k, c) in sorted.iter().enumerate() {
+        if c.seq != k as u32 {
+            return Err(AssembleError::MissingChunk {
+                seq: k as u32,
+                expected: trial.chunks.max(sorted.len() as u32),
+            });
+        }
+    }
+    Ok(sorted)
+}
+
+/// The Recording CSV text: metadata, header, every stored row.
+pub fn recording_csv(
+    metadata: &Metadata,
+    trial: &Trial,
+    chunks: &[Chunk],
+) -> Result<String, AssembleError> {
+    let sorted = ordered(trial, chunks)?;
+    let size: usize = sorted.iter().map(|c| c.text.len()).sum();
+    let mut out = String::with_capacity(size + 512);
+    for (key, value) in &metadata.entries {
+        let _ = writeln!(out, "# {key}={value}");
+    }
+    out.push_str(HEADER);
+    out.push('\n');
+    for c in sorted {
+        out.push_str(&c.text);
+    }
+    Ok(out)
+}
+
+/// The trial as a [`Recording`], for processing.
+pub fn recording(trial: &Trial, chunks: &[Chunk]) -> Result<Recording, AssembleError> {
+    let mut m = Metadata::default();
+    for (key, value) in &trial.metadata {
+        m.set(key, value);
+    }
+    if let Some(hand) = &trial.hand {
+        m.set("hand", hand);
+    }
+    if let Some(forearm) = &trial.forearm {
+        m.set("forearm", forearm);
+    }
+    let text = recording_csv(&m, trial, chunks)?;
+    Recording::parse(text.as_bytes()).map_err(AssembleError::Format)
+}

@@ -1,0 +1,42 @@
+//! One trial's angles as CSV: `time_s,flexion_deg,deviation_deg` (the
+//! command line's columns), after header lines that say what they mean.
+
+use super::{TrialRef, CONVENTION, UNITS};
+use crate::assemble::Disclosure;
+use jointlab_fusion::{AngleSeries, Method};
+use std::fmt::Write;
+
+/// The processed CSV text.
+pub fn processed_csv(
+    t: TrialRef<'_>,
+    method: Method,
+    series: &AngleSeries,
+    disclosure: Disclosure,
+) -> String {
+    let mut out = String::with_capacity(series.samples.len() * 28 + 1024);
+    let _ = writeln!(out, "# jointlab processed trial");
+    let _ = writeln!(out, "# patient={}", t.patient_code);
+    let _ = writeln!(out, "# trial_type={}", t.trial.trial_type);
+    if disclosure.identifying {
+        if let Some(at) = &t.identity.started_at {
+            let _ = writeln!(out, "# started_at={at}");
+        }
+    }
+    let _ = writeln!(
+        out,
+        "# method={} (jointlab-fusion {})",
+        method.name(),
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(out, "# convention={CONVENTION}");
+    let _ = writeln!(out, "# units={UNITS}");
+    out.push_str("time_s,flexion_deg,deviation_deg\n");
+    for s in &series.samples {
+        let _ = writeln!(
+            out,
+            "{:.3},{:.4},{:.4}",
+            s.time_s, s.flexion_deg, s.deviation_deg
+        );
+    }
+    out
+}

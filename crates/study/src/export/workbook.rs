@@ -1,0 +1,72 @@
+//! The XLSX workbook clinicians used to get from the thesis software's
+//! "process the data" button: a summary sheet, then one sheet of angles per
+//! trial, with the convention written above the columns.
+
+use super::{summary, TrialRef, CONVENTION, UNITS};
+use crate::assemble::Disclosure;
+use jointlab_fusion::AngleSeries;
+use rust_xlsxwriter::{Format, Workbook, XlsxError};
+
+/// Excel's sheet-name limit, characters.
+const SHEET_NAME_CHARS: usize = 31;
+
+/// The workbook's bytes. `angles[k]` belongs to `trials[k]` (`None`: no pair, no sheet).
+pub fn workbook(
+    trials: &[TrialRef<'_>],
+    angles: &[Option<&AngleSeries>],
+    method_name: &str,
+    disclosure: Disclosure,
+) -> Result<Vec<u8>, XlsxError> {
+    let mut book = Workbook::new();
+    let bold = Format::new().set_bold();
+    let sheet = book.add_worksheet().set_name("Summary")?;
+    for (col, name) in summary::columns(disclosure).iter().enumerate() {
+        sheet.write_string_with_format(0, col as u16, *name, &bold)?;
+    }
+    for (row, t) in trials.iter().enumerate() {
+        for (col, cell) in summary::cells(*t, disclosure).iter().enumerate() {
+            let (r, c) = (row as u32 + 1, col as u16);
+            match cell.parse::<f64>() {
+                Ok(number) if !cell.is_empty() && col != 0 => sheet.write_number(r, c, number)?,
+                _ => sheet.write_string(r, c, cell)?,
+            };
+        }
+    }
+    for (t, series) in trials.iter().zip(angles) {
+        let Some(series) = series else { continue };
+        let name = sheet_name(t);
+        let sheet = book.add_worksheet().set_name(&name)?;
+        sheet.write_string(
+            0,
+            0,
+            format!("patient {} / {}", t.patient_code, t.trial.trial_type),
+        )?;
+        sheet.write_string(1, 0, format!("method {method_name}"))?;
+        sheet.write_string(2, 0, CONVENTION)?;
+        sheet.write_string(3, 0, UNITS)?;
+        for (col, name) in ["time_s", "flexion_deg", "deviation_deg"]
+            .iter()
+            .enumerate()
+        {
+            sheet.write_string_with_format(5, col as u16, *name, &bold)?;
+        }
+        for (k, s) in series.samples.iter().enumerate() {
+            let row = k as u32 + 6;
+            sheet.write_number(row, 0, s.time_s)?;
+            sheet.write_number(row, 1, s.flexion_deg)?;
+            sheet.write_number(row, 2, s.deviation_deg)?;
+        }
+    }
+    book.save_to_buffer()
+}
+
+/// `Trial 12` and its type, cut to Excel's limit, without the characters Excel forbids.
+fn sheet_name(t: &TrialRef<'_>) -> String {
+    let raw = format!("Trial {} {}", t.trial.id.unwrap_or(0), t.trial.trial_type);
+    raw.chars()
+        .map(|c| if "[]:*?/\\'".contains(c) { ' ' } else { c })
+        .take(SHEET_NAME_CHARS)
+        .collect::<String>()
+        .trim()
+        .to_string()
+}

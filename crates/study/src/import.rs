@@ -1,0 +1,164 @@
+//! A Recording CSV from disk (bare thesis-format files included) made into
+//! a trial and its chunks, after checking all of it: an import either
+//! stores a whole, valid trial or nothing.
+
+use crate::model::{Chunk, Trial, TrialStatus};
+use crate::process;
+use jointlab_protocol::recording::{Recording, RecordingWriter};
+use jointlab_protocol::summary::sensor_stats;
+use std::fmt;
+
+/// More malformed rows than this fraction of all data rows, and the file
+/// is not taken for a recording.
+pub const MAX_MALFORMED_FRACTION: f64 = 0.05;
+/// Rows per stored chunk of an imported trial.
+pub const ROWS_PER_CHUNK: usize = 1000;
+
+/// Why a file was not imported: the file, the line (1-based) when one is to blame, and what.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ImportError {
+    pub file: String,
+    pub line: Option<u64>,
+    pub message: String,
+}
+
+impl fmt::Display for ImportError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(line) => write!(f, "{}, line {line}: {}", self.file, self.message),
+            None => write!(f, "{}: {}", self.file, self.message),
+        }
+    }
+}
+
+/// A validated file, ready to store: the trial (without ids) and its chunks
+/// (`trial_id` 0 until the store assigns one).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Imported {
+    pub trial: Trial,
+    pub chunks: Vec<Chunk>,
+    /// Things worth telling that did not stop the import (a few malformed rows).
+    pub warnings: Vec<String>,
+}
+
+/// Validates `bytes` (the file `file_name`) as a trial of `patient_id`.
+/// The trial type is the file's `trial_type=` metadata, else `default_type`.
+pub fn import(
+    file_name: &str,
+    bytes: &[u8],
+    patient_id: u32,
+    default_type: &str,
+    now_epoch_ms: f64,
+) -> Result<Imported, ImportError> {
+    let error = |line: Option<u64>, message: String| ImportError {
+        file: file_name.into(),
+        line,
+        message,
+    };
+    if std::str::from_utf8(bytes).is_err() {
+        return Err(error(
+            None,
+            "this is not a text file (a Recording CSV is plain text)".into(),
+        ));
+    }
+    let recording = Recording::parse(bytes).map_err(|e| error(Some(e.line), e.message))?;
+    let malformed = recording.malformed.total();
+    let data_rows = recording.rows.len() as u64 + malformed;
+    if let Some(&(line, reason)) = recording.malformed_lines.first() {
+        if recording.rows.is_empty() || malformed as f64 > MAX_MALFORMED_FRACTION * data_rows as f64
+        {
+            return Err(error(
+                Some(line),
+                format!(
+                    "{reason}; {malformed} of {data_rows} data rows are not well formed, so this is not read as a recording"
+                ),
+            ));
+        }
+    }
+    if recording.rows.is_empty() {
+        return Err(error(
+            None,
+            "no data rows: a recording needs at least one sensor line".into(),
+        ));
+    }
+    let mut warnings = Vec::new();
+    if malformed > 0 {
+        let lines: Vec<String> = recording
+            .malformed_lines
+            .iter()
+            .take(5)
+            .map(|(line, reason)| format!("line {line} ({reason})"))
+            .collect();
+        warnings.push(format!(
+            "{file_name}: {malformed} malformed rows skipped: {}",
+            lines.join(", ")
+        ));
+    }
+    let stats = sensor_stats(&recording);
+    let duration_s = match (
+        recording.rows.first().and_then(|r| r.host_ms),
+        recording.rows.last().and_then(|r| r.host_ms),
+    ) {
+        (Some(a), Some(b)) if b >= a => (b - a) / 1000.0,
+        _ => stats.iter().map(|(_, s)| s.span_ms).max().unwrap_or(0) as f64 / 1000.0,
+    };
+    let meta = &recording.metadata;
+    let mut trial = Trial {
+        id: None,
+        patient_id,
+        trial_type: meta.get("trial_type").unwrap_or(default_type).into(),
+        status: TrialStatus::Imported,
+        started_epoch_ms: now_epoch_ms,
+        updated_epoch_ms: now_epoch_ms,
+        duration_s,
+        samples: recording.rows.len() as u64,
+        lost: stats.iter().map(|(_, s)| s.lost).sum(),
+        malformed,
+        chunks: 0,
+        hand: meta.hand().map(|id| id.to_string()),
+        forearm: meta.forearm().map(|id| id.to_string()),
+        markers: Vec::new(),
+        gaps: Vec::new(),
+        notes: meta.get("notes").unwrap_or_default().into(),
+        source: format!("file {file_name}"),
+        metadata: meta
+            .entries
+            .iter()
+            .filter(|(k, _)| {
+                !matches!(
+                    k.as_str(),
+                    "hand" | "forearm" | "trial_type" | "notes" | "status"
+                )
+            })
+            .cloned()
+            .collect(),
+        rom: None,
+        was_interrupted: false,
+    };
+    let chunks: Vec<Chunk> = recording
+        .rows
+        .chunks(ROWS_PER_CHUNK)
+        .enumerate()
+        .map(|(seq, rows)| {
+            let mut writer = RecordingWriter::rows_only(String::new());
+            for row in rows {
+                writer
+                    .write_row(row)
+                    .expect("writing to a String cannot fail");
+            }
+            Chunk {
+                trial_id: 0,
+                seq: seq as u32,
+                rows: rows.len() as u32,
+                text: writer.into_inner(),
+            }
+        })
+        .collect();
+    trial.chunks = chunks.len() as u32;
+    trial.rom = process::range_of_motion(&trial, &recording);
+    Ok(Imported {
+        trial,
+        chunks,
+        warnings,
+    })
+}

@@ -1,0 +1,26 @@
+//! # jointlab-study
+//!
+//! What a study keeps: patients, trial types and trials, and the files that
+//! leave the app. Pure: no browser, no files; the app's IndexedDB adapter
+//! and the command line drive it.
+//!
+//! | module | owns |
+//! | --- | --- |
+//! | [`model`] | the records that are stored (patients, studies, trials, chunks) and their validation |
+//! | [`recorder`] | a live trial: raw rows in, one-second chunks and running counts out |
+//! | [`assemble`] | a stored trial back into a [`Recording`](jointlab_protocol::recording::Recording) |
+//! | [`process`] | a trial through a fusion method: its angles and range of motion |
+//! | [`rom`] | the range-of-motion summary of an angle series |
+//! | [`import`] | validating a Recording CSV from disk into a trial and its chunks |
+//! | [`export`] | the Recording, processed and summary CSVs, the XLSX workbook and the zip bundle |
+#![forbid(unsafe_code)]
+
+pub mod assemble;
+pub mod export;
+pub mod import;
+pub mod model;
+pub mod process;
+pub mod recorder;
+pub mod rom;
+
+pub use model::{Chunk, Marker, MarkerKind, Patient, Side, Study, Trial, TrialStatus, TrialType};

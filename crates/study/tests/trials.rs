@@ -1,0 +1,299 @@
+//! A trial's life on simulated data: recorded live in chunks, assembled,
+//! exported every way, and imported back, with nothing lost or altered.
+
+use jointlab_fusion::Method;
+use jointlab_protocol::recording::{Recording, HEADER};
+use jointlab_protocol::{Decoded, LineDecoder};
+use jointlab_sim::{Scenario, Simulator};
+use jointlab_study::assemble::{self, Disclosure, Identity};
+use jointlab_study::export::{bundle, processed, summary, workbook, TrialRef};
+use jointlab_study::import::import;
+use jointlab_study::recorder::TrialRecorder;
+use jointlab_study::{process, Chunk, Trial, TrialStatus};
+use std::io::Read;
+
+fn simulated(name: &str, seconds: f64) -> (Vec<jointlab_sim::simulator::HostLine>, Recording) {
+    let scenario = Scenario::by_name(name).unwrap();
+    let mut sim = Simulator::new(scenario, 3);
+    let mut lines = Vec::new();
+    sim.run_until(seconds, |l| lines.push(l));
+    let recording = Simulator::new(scenario, 3).run_to(seconds).recording;
+    (lines, recording)
+}
+
+fn new_trial() -> Trial {
+    Trial {
+        id: Some(7),
+        patient_id: 1,
+        trial_type: "Active range, \"left\"".into(),
+        status: TrialStatus::Recording,
+        started_epoch_ms: 1.7e12,
+        updated_epoch_ms: 0.0,
+        duration_s: 0.0,
+        samples: 0,
+        lost: 0,
+        malformed: 0,
+        chunks: 0,
+        hand: Some("11".into()),
+        forearm: Some("12".into()),
+        markers: vec![],
+        gaps: vec![],
+        notes: String::new(),
+        source: "demo".into(),
+        metadata: vec![],
+        rom: None,
+        was_interrupted: false,
+    }
+}
+
+/// Records `lines` the way the app does: decode, push, flush when due.
+fn record(lines: &[jointlab_sim::simulator::HostLine]) -> (Trial, Vec<Chunk>, Vec<Vec<u8>>) {
+    let mut trial = new_trial();
+    let mut recorder = TrialRecorder::start(lines[0].host_ms);
+    let mut decoder = LineDecoder::new();
+    let mut chunks = Vec::new();
+    let mut streamed = Vec::new();
+    for line in lines {
+        decoder.feed(&line.bytes, |d| {
+            if let Decoded::Packet(p) = d {
+                recorder.push(&p, line.host_ms);
+                streamed.push(line.bytes.clone());
+            }
+        });
+        if let Some(c) = recorder.take_due_chunk(line.host_ms) {
+            chunks.push(Chunk {
+                trial_id: 7,
+                seq: c.seq,
+                rows: c.rows,
+                text: c.text,
+            });
+        }
+    }
+    let end = lines.last().unwrap().host_ms + 1.0;
+    if let Some(c) = recorder.take_chunk(end) {
+        chunks.push(Chunk {
+            trial_id: 7,
+            seq: c.seq,
+            rows: c.rows,
+            text: c.text,
+        });
+    }
+    recorder.update(&mut trial, 1.7e12 + 20_000.0);
+    trial.status = TrialStatus::Complete;
+    (trial, chunks, streamed)
+}
+
+#[test]
+fn the_exported_recording_holds_exactly_the_lines_streamed() {
+    let (lines, _) = simulated("free-wrist", 12.0);
+    let (trial, chunks, streamed) = record(&lines);
+    assert!(trial.samples > 2000, "{} samples", trial.samples);
+    assert_eq!(trial.samples as usize, streamed.len());
+    let meta = assemble::metadata(&trial, "CP-01", Disclosure::default(), &Identity::default());
+    let csv = assemble::recording_csv(&meta, &trial, &chunks).unwrap();
+    let rows: Vec<&str> = csv.lines().skip_while(|l| *l != HEADER).skip(1).collect();
+    assert_eq!(rows.len(), streamed.len());
+    for (row, line) in rows.iter().zip(&streamed) {
+        let v1 = std::str::from_utf8(line).unwrap().trim_end();
+        let fields = row.split_once(',').unwrap().1;
+        assert_eq!(fields, v1, "a stored row differs from the streamed line");
+    }
+    // Out-of-order chunks are put back in order; a missing one is named.
+    let mut shuffled = chunks.clone();
+    shuffled.reverse();
+    assert_eq!(
+        assemble::recording_csv(&meta, &trial, &shuffled).unwrap(),
+        csv
+    );
+    let mut holed = chunks.clone();
+    holed.remove(2);
+    let err = assemble::recording_csv(&meta, &trial, &holed).unwrap_err();
+    assert!(err.to_string().contains("chunk 2"), "{err}");
+}
+
+#[test]
+fn exports_are_de_identified_unless_asked() {
+    let (lines, _) = simulated("fixed-angle-30", 8.0);
+    let (mut trial, chunks, _) = record(&lines);
+    trial.notes = "first line\nsecond line".into();
+    let identity = Identity {
+        name: Some("Ada Example".into()),
+        birth_date: Some("2015-04-30".into()),
+        started_at: Some("2026-12-13T10:00:00Z".into()),
+    };
+    let plain = assemble::metadata(&trial, "CP-01", Disclosure::default(), &identity);
+    let csv = assemble::recording_csv(&plain, &trial, &chunks).unwrap();
+    for secret in ["Ada", "2015-04-30", "2026-12-13"] {
+        assert!(
+            !csv.contains(secret),
+            "{secret} leaked into a de-identified export"
+        );
+    }
+    assert!(csv.contains("# notes=first line second line\n"));
+    let recording = Recording::parse(csv.as_bytes()).unwrap();
+    assert_eq!(recording.metadata.get("patient"), Some("CP-01"));
+    let first_ms = recording.rows[0].host_ms.unwrap();
+    assert!(
+        (0.0..100.0).contains(&first_ms),
+        "times relative to the trial's start: {first_ms}"
+    );
+    let named = assemble::metadata(&trial, "CP-01", Disclosure { identifying: true }, &identity);
+    let csv = assemble::recording_csv(&named, &trial, &chunks).unwrap();
+    assert!(
+        csv.contains("# patient_name=Ada Example")
+            && csv.contains("# started_at=2026-12-13T10:00:00Z")
+    );
+}
+
+#[test]
+fn processed_summary_workbook_and_bundle() {
+    let (lines, _) = simulated("fixed-angle-60", 10.0);
+    let (mut trial, chunks, _) = record(&lines);
+    let recording = assemble::recording(&trial, &chunks).unwrap();
+    trial.rom = process::range_of_motion(&trial, &recording);
+    let rom = trial.rom.clone().unwrap();
+    assert!(
+        (rom.max_flexion_deg - 60.0).abs() < 3.0,
+        "the rig holds 60 deg: {rom:?}"
+    );
+    let series = process::angles(&trial, &recording, Method::Best).unwrap();
+    let identity = Identity::default();
+    let t = TrialRef {
+        trial: &trial,
+        patient_code: "CP-01",
+        identity: &identity,
+    };
+
+    let text = processed::processed_csv(t, Method::Best, &series, Disclosure::default());
+    let header_at = text
+        .lines()
+        .position(|l| l == "time_s,flexion_deg,deviation_deg")
+        .unwrap();
+    assert!(text
+        .lines()
+        .take(header_at)
+        .any(|l| l.starts_with("# convention=") && l.contains("towards the palm")));
+    assert!(text
+        .lines()
+        .take(header_at)
+        .any(|l| l.starts_with("# units=") && l.contains("degrees")));
+    assert_eq!(text.lines().count() - header_at - 1, series.samples.len());
+
+    let csv = summary::summary_csv(&[t], Disclosure::default());
+    let mut reader = csv::Reader::from_reader(csv.as_bytes());
+    let headers = reader.headers().unwrap().clone();
+    let row = reader.records().next().unwrap().unwrap();
+    let cell = |name: &str| {
+        row.get(headers.iter().position(|h| h == name).unwrap())
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(
+        cell("trial_type"),
+        "Active range, \"left\"",
+        "quoted, not split"
+    );
+    assert_eq!(cell("samples"), trial.samples.to_string());
+    assert_eq!(cell("range_deg"), format!("{:.2}", rom.range_deg));
+    assert!(!headers.iter().any(|h| h == "started_at"));
+
+    let xlsx = workbook::workbook(&[t], &[Some(&series)], "best", Disclosure::default()).unwrap();
+    let mut book = zip::ZipArchive::new(std::io::Cursor::new(xlsx)).unwrap();
+    let mut sheets = String::new();
+    book.by_name("xl/workbook.xml")
+        .unwrap()
+        .read_to_string(&mut sheets)
+        .unwrap();
+    assert!(
+        sheets.contains("name=\"Summary\"")
+            && sheets.contains("Trial 7 Active range, &quot;left&quot;"),
+        "{sheets}"
+    );
+    assert!(
+        book.by_name("xl/worksheets/sheet2.xml").unwrap().size() > 10_000,
+        "the angles sheet holds the samples"
+    );
+
+    let entries = vec![bundle::Entry {
+        path: "summary.csv".into(),
+        bytes: csv.clone().into_bytes(),
+    }];
+    let zipped = bundle::bundle(&entries).unwrap();
+    let mut archive = zip::ZipArchive::new(std::io::Cursor::new(zipped)).unwrap();
+    let mut back = String::new();
+    archive
+        .by_name("summary.csv")
+        .unwrap()
+        .read_to_string(&mut back)
+        .unwrap();
+    assert_eq!(back, csv);
+    assert!(archive.by_name("README.txt").is_ok());
+}
+
+#[test]
+fn an_export_imports_back_to_the_same_rows() {
+    let (lines, _) = simulated("pan-tilt-250ms", 10.0);
+    let (trial, chunks, _) = record(&lines);
+    let meta = assemble::metadata(&trial, "CP-01", Disclosure::default(), &Identity::default());
+    let csv = assemble::recording_csv(&meta, &trial, &chunks).unwrap();
+    let imported = import("CP-01_trial-7.csv", csv.as_bytes(), 2, "Imported", 1.8e12).unwrap();
+    assert!(imported.warnings.is_empty());
+    assert_eq!(imported.trial.samples, trial.samples);
+    assert_eq!(
+        imported.trial.trial_type, trial.trial_type,
+        "the file's trial_type wins"
+    );
+    assert_eq!(imported.trial.hand.as_deref(), Some("11"));
+    assert!(imported.trial.rom.is_some());
+    let again = assemble::recording(&imported.trial, &imported.chunks).unwrap();
+    let original = Recording::parse(csv.as_bytes()).unwrap();
+    assert_eq!(again.rows, original.rows);
+}
+
+#[test]
+fn bare_thesis_files_import_and_bad_files_name_the_line() {
+    let (_, recording) = simulated("fixed-angle-30", 6.0);
+    let mut bare = String::new();
+    for row in &recording.rows {
+        let mut line = String::new();
+        jointlab_protocol::format_v1(&row.packet, &mut line).unwrap();
+        bare.push_str(&line);
+        bare.push_str("\r\n");
+    }
+    let imported = import(
+        "thesis.txt",
+        bare.as_bytes(),
+        1,
+        "Passive range of motion",
+        0.0,
+    )
+    .unwrap();
+    assert_eq!(imported.trial.samples as usize, recording.rows.len());
+    assert_eq!(imported.trial.trial_type, "Passive range of motion");
+    assert!(
+        imported.trial.duration_s > 5.0,
+        "duration from the sensors' clocks: {}",
+        imported.trial.duration_s
+    );
+
+    // A few bad rows are warned about; many are an error naming the first.
+    let mut text: Vec<String> = bare.lines().map(String::from).collect();
+    text[10] = "11,12,oops".into();
+    let imported = import("a.csv", text.join("\n").as_bytes(), 1, "x", 0.0).unwrap();
+    assert!(
+        imported.warnings[0].contains("line 11"),
+        "{:?}",
+        imported.warnings
+    );
+    for k in (20..text.len()).step_by(5) {
+        text[k] = "garbage".into();
+    }
+    let err = import("a.csv", text.join("\n").as_bytes(), 1, "x", 0.0).unwrap_err();
+    assert_eq!((err.file.as_str(), err.line), ("a.csv", Some(11)));
+    let err = import("b.csv", format!("{HEADER}\n").as_bytes(), 1, "x", 0.0).unwrap_err();
+    assert!(err.to_string().starts_with("b.csv: no data rows"), "{err}");
+    let err = import("c.csv", b"# acc_lsb_per_g=fast\n", 1, "x", 0.0).unwrap_err();
+    assert!(err.to_string().starts_with("c.csv, line 1:"), "{err}");
+    let err = import("d.bin", &[0xff, 0xfe, 0x00], 1, "x", 0.0).unwrap_err();
+    assert!(err.to_string().contains("not a text file"), "{err}");
+}
