@@ -12,5 +12,6 @@ pub mod build_info;
 pub mod components;
 pub mod live;
 pub mod pages;
+pub mod store;
 
 pub use app::App;

@@ -1,0 +1,12 @@
+//! The IndexedDB adapter (via `indexed_db_futures`): patients, studies,
+//! trials and their chunks on this device. Thin by design: every record is
+//! a `jointlab-study` type, and every rule about what a record may hold
+//! lives there.
+
+mod quota;
+mod schema;
+mod store;
+
+pub use quota::{estimate, request_persistence, StorageEstimate};
+pub use schema::{DB_NAME, SCHEMA_VERSION};
+pub use store::{Store, StoreError};

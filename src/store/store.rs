@@ -1,0 +1,328 @@
+//! The operations the app needs, each one transaction: a chunk and its
+//! trial's counts are written together, an import stores a whole trial or
+//! nothing, a delete takes the trial's chunks with it.
+
+use super::schema::{self, CHUNKS, PATIENTS, STUDIES, TRIALS, TRIALS_BY_PATIENT};
+use indexed_db_futures::database::Database;
+use indexed_db_futures::prelude::*;
+use indexed_db_futures::transaction::TransactionMode;
+use indexed_db_futures::KeyRange;
+use jointlab_study::{Chunk, Patient, Study, Trial};
+use std::fmt;
+
+/// A storage failure, in words (the browser's own message included).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StoreError(pub String);
+
+impl fmt::Display for StoreError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl StoreError {
+    /// Whether the browser refused the write for lack of space.
+    pub fn is_quota(&self) -> bool {
+        self.0.contains("QuotaExceeded") || self.0.to_lowercase().contains("quota")
+    }
+}
+
+impl From<indexed_db_futures::error::Error> for StoreError {
+    fn from(e: indexed_db_futures::error::Error) -> Self {
+        StoreError(format!("storage: {e}"))
+    }
+}
+
+impl From<indexed_db_futures::error::OpenDbError> for StoreError {
+    fn from(e: indexed_db_futures::error::OpenDbError) -> Self {
+        StoreError(format!("opening the database: {e}"))
+    }
+}
+
+type Result<T> = std::result::Result<T, StoreError>;
+
+/// An open database.
+#[derive(Clone, Debug)]
+pub struct Store {
+    db: Database,
+}
+
+/// The key range of one trial's chunks (`[trial_id, seq]` keys).
+fn chunks_of(trial_id: u32) -> KeyRange<[u32; 2]> {
+    KeyRange::Bound([trial_id, 0], false, [trial_id, u32::MAX], false)
+}
+
+impl Store {
+    /// Opens the app's database at the newest schema, migrating older ones.
+    pub async fn open() -> Result<Store> {
+        Self::open_at(schema::DB_NAME, schema::SCHEMA_VERSION).await
+    }
+
+    /// Opens `name` at `version` (tests open older versions to check migrations).
+    pub async fn open_at(name: &str, version: u32) -> Result<Store> {
+        let db = Database::open(name)
+            .with_version(version)
+            .with_on_upgrade_needed(move |event, db| {
+                let old = event.old_version() as u32;
+                let new = event.new_version().map_or(version, |v| v as u32);
+                schema::upgrade(&db, old, new)
+            })
+            .await?;
+        let store = Store { db };
+        if version >= 2 {
+            store.migrate_records_to_2().await?;
+        }
+        Ok(store)
+    }
+
+    /// Deletes a database outright (tests).
+    pub async fn delete_database(name: &str) -> Result<()> {
+        Database::delete_by_name(name)?.await?;
+        Ok(())
+    }
+
+    /// Closes the connection (so another version can open).
+    pub fn close(self) {
+        self.db.close();
+    }
+
+    /// Schema 2 brought studies: there is always one, and every patient belongs to one.
+    async fn migrate_records_to_2(&self) -> Result<()> {
+        let tx = self
+            .db
+            .transaction([STUDIES, PATIENTS])
+            .with_mode(TransactionMode::Readwrite)
+            .build()?;
+        let studies = tx.object_store(STUDIES)?;
+        let existing: Vec<Study> = studies
+            .get_all()
+            .serde()?
+            .await?
+            .collect::<std::result::Result<_, _>>()?;
+        let default_id = match existing.first().and_then(|s| s.id) {
+            Some(id) => id,
+            None => {
+                studies
+                    .add(Study::default_study())
+                    .with_key_type::<u32>()
+                    .serde()?
+                    .await?
+            }
+        };
+        let patients = tx.object_store(PATIENTS)?;
+        let all: Vec<Patient> = patients
+            .get_all()
+            .serde()?
+            .await?
+            .collect::<std::result::Result<_, _>>()?;
+        for mut p in all.into_iter().filter(|p| p.study_id.is_none()) {
+            p.study_id = Some(default_id);
+            patients.put(p).serde()?.await?;
+        }
+        tx.commit().await?;
+        Ok(())
+    }
+
+    pub async fn studies(&self) -> Result<Vec<Study>> {
+        let tx = self.db.transaction(STUDIES).build()?;
+        let store = tx.object_store(STUDIES)?;
+        Ok(store
+            .get_all()
+            .serde()?
+            .await?
+            .collect::<std::result::Result<_, _>>()?)
+    }
+
+    /// Saves a study (validated first); returns its id.
+    pub async fn save_study(&self, study: &Study) -> Result<u32> {
+        study.validate().map_err(StoreError)?;
+        self.put_record(STUDIES, study, study.id).await
+    }
+
+    pub async fn patients(&self) -> Result<Vec<Patient>> {
+        let tx = self.db.transaction(PATIENTS).build()?;
+        let store = tx.object_store(PATIENTS)?;
+        Ok(store
+            .get_all()
+            .serde()?
+            .await?
+            .collect::<std::result::Result<_, _>>()?)
+    }
+
+    /// Saves a patient after checking it against the others; returns its id.
+    pub async fn save_patient(&self, patient: &Patient) -> Result<u32> {
+        let others = self.patients().await?;
+        patient
+            .validate(&others)
+            .map_err(|e| StoreError(e.to_string()))?;
+        self.put_record(PATIENTS, patient, patient.id).await
+    }
+
+    /// Adds (no id yet) or replaces a record; returns its key.
+    async fn put_record<T: serde::Serialize>(
+        &self,
+        store_name: &str,
+        value: &T,
+        id: Option<u32>,
+    ) -> Result<u32> {
+        let tx = self
+            .db
+            .transaction(store_name)
+            .with_mode(TransactionMode::Readwrite)
+            .build()?;
+        let store = tx.object_store(store_name)?;
+        let key = match id {
+            Some(id) => {
+                store.put(value).serde()?.await?;
+                id
+            }
+            None => store.add(value).with_key_type::<u32>().serde()?.await?,
+        };
+        tx.commit().await?;
+        Ok(key)
+    }
+
+    /// Deletes a patient with all their trials and chunks.
+    pub async fn delete_patient(&self, patient_id: u32) -> Result<()> {
+        let trials = self.trials_of(patient_id).await?;
+        let tx = self
+            .db
+            .transaction([PATIENTS, TRIALS, CHUNKS])
+            .with_mode(TransactionMode::Readwrite)
+            .build()?;
+        let chunks = tx.object_store(CHUNKS)?;
+        let trial_store = tx.object_store(TRIALS)?;
+        for t in trials.iter().filter_map(|t| t.id) {
+            chunks
+                .delete::<[u32; 2], _>(chunks_of(t))
+                .primitive()?
+                .await?;
+            trial_store.delete(t).primitive()?.await?;
+        }
+        tx.object_store(PATIENTS)?
+            .delete(patient_id)
+            .primitive()?
+            .await?;
+        tx.commit().await?;
+        Ok(())
+    }
+
+    /// A patient's trials, oldest first.
+    pub async fn trials_of(&self, patient_id: u32) -> Result<Vec<Trial>> {
+        let tx = self.db.transaction(TRIALS).build()?;
+        let store = tx.object_store(TRIALS)?;
+        let index = store.index(TRIALS_BY_PATIENT)?;
+        Ok(index
+            .get_all()
+            .with_query(patient_id)
+            .serde()?
+            .await?
+            .collect::<std::result::Result<_, _>>()?)
+    }
+
+    /// Every trial, oldest first.
+    pub async fn all_trials(&self) -> Result<Vec<Trial>> {
+        let tx = self.db.transaction(TRIALS).build()?;
+        let store = tx.object_store(TRIALS)?;
+        Ok(store
+            .get_all()
+            .serde()?
+            .await?
+            .collect::<std::result::Result<_, _>>()?)
+    }
+
+    pub async fn trial(&self, trial_id: u32) -> Result<Option<Trial>> {
+        let tx = self.db.transaction(TRIALS).build()?;
+        let store = tx.object_store(TRIALS)?;
+        Ok(store.get(trial_id).serde()?.await?)
+    }
+
+    /// Adds a new trial (no chunks yet); returns its id.
+    pub async fn add_trial(&self, trial: &Trial) -> Result<u32> {
+        self.put_record(TRIALS, trial, None).await
+    }
+
+    /// Replaces a trial's record (its chunks are untouched).
+    pub async fn save_trial(&self, trial: &Trial) -> Result<()> {
+        let id = trial
+            .id
+            .ok_or_else(|| StoreError("a trial without an id cannot be updated".into()))?;
+        self.put_record(TRIALS, trial, Some(id)).await.map(|_| ())
+    }
+
+    /// Appends a chunk and saves its trial's new counts, together.
+    pub async fn append_chunk(&self, trial: &Trial, chunk: &Chunk) -> Result<()> {
+        if trial.id != Some(chunk.trial_id) {
+            return Err(StoreError(format!(
+                "chunk {} belongs to trial {}, not to {:?}",
+                chunk.seq, chunk.trial_id, trial.id
+            )));
+        }
+        let tx = self
+            .db
+            .transaction([TRIALS, CHUNKS])
+            .with_mode(TransactionMode::Readwrite)
+            .build()?;
+        tx.object_store(CHUNKS)?.add(chunk).serde()?.await?;
+        tx.object_store(TRIALS)?.put(trial).serde()?.await?;
+        tx.commit().await?;
+        Ok(())
+    }
+
+    /// A trial's chunks, in `seq` order.
+    pub async fn chunks(&self, trial_id: u32) -> Result<Vec<Chunk>> {
+        let tx = self.db.transaction(CHUNKS).build()?;
+        let store = tx.object_store(CHUNKS)?;
+        Ok(store
+            .get_all()
+            .with_query::<[u32; 2], _>(chunks_of(trial_id))
+            .serde()?
+            .await?
+            .collect::<std::result::Result<_, _>>()?)
+    }
+
+    /// Deletes a trial and its chunks.
+    pub async fn delete_trial(&self, trial_id: u32) -> Result<()> {
+        let tx = self
+            .db
+            .transaction([TRIALS, CHUNKS])
+            .with_mode(TransactionMode::Readwrite)
+            .build()?;
+        tx.object_store(CHUNKS)?
+            .delete::<[u32; 2], _>(chunks_of(trial_id))
+            .primitive()?
+            .await?;
+        tx.object_store(TRIALS)?
+            .delete(trial_id)
+            .primitive()?
+            .await?;
+        tx.commit().await?;
+        Ok(())
+    }
+
+    /// Stores an imported trial and all its chunks, or nothing; returns its id.
+    pub async fn import_trial(&self, trial: &Trial, chunks: &[Chunk]) -> Result<u32> {
+        let tx = self
+            .db
+            .transaction([TRIALS, CHUNKS])
+            .with_mode(TransactionMode::Readwrite)
+            .build()?;
+        let id = tx
+            .object_store(TRIALS)?
+            .add(trial)
+            .with_key_type::<u32>()
+            .serde()?
+            .await?;
+        let mut stored = trial.clone();
+        stored.id = Some(id);
+        tx.object_store(TRIALS)?.put(&stored).serde()?.await?;
+        let store = tx.object_store(CHUNKS)?;
+        for c in chunks {
+            let mut c = c.clone();
+            c.trial_id = id;
+            store.add(&c).serde()?;
+        }
+        tx.commit().await?;
+        Ok(id)
+    }
+}
