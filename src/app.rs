@@ -5,13 +5,21 @@ use crate::live::controller::LiveController;
 use crate::pages::{
     live::LivePage, patients::PatientsPage, settings::SettingsPage, trials::TrialsPage,
 };
+use crate::study::{RecordingController, StudyState};
 use leptos::prelude::*;
 
 #[component]
 pub fn App() -> impl IntoView {
-    // The live connection lives as long as the app, whichever page is shown.
-    provide_context(LiveController::start());
+    // The store, the recording and the live connection live as long as the
+    // app, whichever page is shown.
+    let study = StudyState::start();
+    let recording = RecordingController::new(study);
+    provide_context(study);
+    provide_context(recording);
+    provide_context(LiveController::start(recording));
     let (page, set_page) = signal(Page::Live);
+    // Pages may send the user elsewhere (a patient's trials, say).
+    provide_context(set_page);
     view! {
         <header class="app-header">
             <h1 data-testid="app-title">"JointLab"</h1>

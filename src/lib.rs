@@ -13,5 +13,6 @@ pub mod components;
 pub mod live;
 pub mod pages;
 pub mod store;
+pub mod study;
 
 pub use app::App;

@@ -3,9 +3,15 @@
 pub mod about;
 pub mod angle_plot;
 pub mod nav;
+pub mod patient_form;
+pub mod recording_bar;
 pub mod sensor_panel;
+pub mod trial_list;
 
 pub use about::AboutPanel;
 pub use angle_plot::AnglePlot;
 pub use nav::{NavBar, Page};
+pub use patient_form::PatientForm;
+pub use recording_bar::RecordingBar;
 pub use sensor_panel::SensorPanel;
+pub use trial_list::TrialList;

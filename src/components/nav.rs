@@ -59,7 +59,7 @@ pub fn NavBar(page: ReadSignal<Page>, set_page: WriteSignal<Page>) -> impl IntoV
                             class="nav-item"
                             data-testid=format!("nav-{}", target.slug())
                             aria-current=move || (page.get() == target).then_some("page")
-                            on:click=move |_| set_page.set(target)
+                            on:click=move |_| if page.get_untracked() != target { set_page.set(target) }
                         >
                             {target.label()}
                         </button>

@@ -6,6 +6,7 @@
 use super::demo::DemoSource;
 use super::serial::{self, SerialError};
 use super::session::{LiveSession, LiveSnapshot};
+use crate::study::RecordingController;
 use jointlab_fusion::Roles;
 use leptos::prelude::*;
 use std::cell::Cell;
@@ -40,6 +41,8 @@ pub struct LiveController {
     /// A plain-words message about the connection, if any.
     pub message: RwSignal<Option<String>>,
     pub baud: RwSignal<u32>,
+    /// Packets go here too, for the trial being recorded.
+    recording: RecordingController,
 }
 
 /// Host time in ms (the page's monotonic clock).
@@ -52,7 +55,7 @@ pub fn now_ms() -> f64 {
 impl LiveController {
     /// Creates the controller, starts the refresh timer, listens for
     /// plug events and reopens a port granted before.
-    pub fn start() -> Self {
+    pub fn start(recording: RecordingController) -> Self {
         let controller = Self {
             session: StoredValue::new_local(LiveSession::new()),
             demo: StoredValue::new_local(None),
@@ -61,6 +64,7 @@ impl LiveController {
             source: RwSignal::new(Source::None),
             message: RwSignal::new(None),
             baud: RwSignal::new(serial::DEFAULT_BAUD),
+            recording,
         };
         let handle = set_interval_with_handle(
             move || controller.tick(),
@@ -88,11 +92,17 @@ impl LiveController {
             .demo
             .try_update_value(|d| d.as_mut().map(|d| d.pump(now)))
             .flatten();
-        self.session.update_value(|s| {
-            if let Some(bytes) = &bytes {
-                s.feed(bytes, now);
-            }
-        });
+        let recording = self.recording;
+        let malformed = self
+            .session
+            .try_update_value(|s| {
+                if let Some(bytes) = &bytes {
+                    s.feed_with(bytes, now, |p| recording.on_packet(p, now));
+                }
+                s.malformed_total()
+            })
+            .unwrap_or(0);
+        recording.tick(now, malformed);
         let snap = self
             .session
             .try_update_value(|s| s.snapshot(now))
@@ -175,8 +185,10 @@ impl LiveController {
         self.source.set(Source::Serial);
         self.message.set(Some("Connected to the receiver.".into()));
         let session = self.session;
+        let recording = self.recording;
         let result = serial::read_loop(&port, stop.clone(), move |bytes| {
-            session.update_value(|s| s.feed(bytes, now_ms()));
+            let now = now_ms();
+            session.update_value(|s| s.feed_with(bytes, now, |p| recording.on_packet(p, now)));
         })
         .await;
         if !stop.get() {

@@ -10,7 +10,7 @@ use jointlab_fusion::thesis::ThesisParams;
 use jointlab_fusion::{AngleSample, Roles};
 use jointlab_protocol::clock::ClockFitter;
 use jointlab_protocol::{
-    ClockFit, Decoded, LineDecoder, MalformedCounts, Scale, SensorId, StreamTracker,
+    ClockFit, Decoded, LineDecoder, MalformedCounts, Packet, Scale, SensorId, StreamTracker,
 };
 use std::collections::VecDeque;
 
@@ -154,6 +154,12 @@ impl LiveSession {
 
     /// Feeds bytes that arrived at `host_ms`.
     pub fn feed(&mut self, bytes: &[u8], host_ms: f64) {
+        self.feed_with(bytes, host_ms, |_| {});
+    }
+
+    /// Feeds bytes and hands every well-formed packet to `on_packet` too
+    /// (the trial recorder listens here while recording).
+    pub fn feed_with(&mut self, bytes: &[u8], host_ms: f64, mut on_packet: impl FnMut(&Packet)) {
         let mut packets = Vec::new();
         self.decoder.feed(bytes, |d| {
             if let Decoded::Packet(p) = d {
@@ -161,8 +167,14 @@ impl LiveSession {
             }
         });
         for packet in packets {
+            on_packet(&packet);
             self.on_packet(packet, host_ms);
         }
+    }
+
+    /// Lines skipped as not well formed since the session began.
+    pub fn malformed_total(&self) -> u64 {
+        self.decoder.malformed().total()
     }
 
     /// Forgets the stream (a new connection): sensors, angles and counts.
@@ -172,7 +184,7 @@ impl LiveSession {
         self.manual_roles = roles;
     }
 
-    fn on_packet(&mut self, packet: jointlab_protocol::Packet, host_ms: f64) {
+    fn on_packet(&mut self, packet: Packet, host_ms: f64) {
         let index = match self.tracks.iter().position(|t| t.id == packet.id) {
             Some(i) => i,
             None if self.tracks.len() < MAX_SENSORS => {

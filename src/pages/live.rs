@@ -1,7 +1,7 @@
 //! The Live page: connect to the receiver (or start the demo), watch each
 //! sensor's status and the wrist angle in real time.
 
-use crate::components::{AnglePlot, SensorPanel};
+use crate::components::{AnglePlot, RecordingBar, SensorPanel};
 use crate::live::controller::{LiveController, Source};
 use leptos::prelude::*;
 
@@ -46,6 +46,7 @@ pub fn LivePage() -> impl IntoView {
                 </span>
                 <span class="muted">"(positive: flexion, negative: extension)"</span>
             </div>
+            <RecordingBar />
             <AnglePlot snapshot />
             <SensorPanel controller />
             <p class="muted" data-testid="malformed-count" data-wasm-memory-bytes=move || { snapshot.track(); wasm_memory_bytes() }>

@@ -1,13 +1,66 @@
-//! The Patients page (a placeholder until its issue lands).
+//! The Patients page: the study's patients by code, a form for a new one,
+//! identifying details only on request, and delete with confirmation.
 
+use crate::components::{Page, PatientForm};
+use crate::study::StudyState;
 use leptos::prelude::*;
 
 #[component]
 pub fn PatientsPage() -> impl IntoView {
+    let study = expect_context::<StudyState>();
+    let set_page = expect_context::<WriteSignal<Page>>();
+    let (adding, set_adding) = signal(false);
+    let (confirm_delete, set_confirm_delete) = signal(None::<u32>);
+    let show = study.show_identifying;
     view! {
         <section class="panel" data-testid="page-patients">
             <h2>"Patients"</h2>
-            <p>"Patients and their study codes will be listed here."</p>
+            <div class="toolbar">
+                <button type="button" data-testid="patient-new" on:click=move |_| set_adding.set(true)>"New patient"</button>
+                <label class="inline">
+                    <input type="checkbox" data-testid="show-identifying" prop:checked=show on:change=move |e| show.set(event_target_checked(&e)) />
+                    " Show names and dates of birth"
+                </label>
+            </div>
+            <Show when=move || adding.get()>
+                <PatientForm on_done=Callback::new(move |_| set_adding.set(false)) />
+            </Show>
+            <p class="message" role="status" data-testid="study-message">{move || study.message.get().unwrap_or_default()}</p>
+            <ul class="patient-list" data-testid="patient-list">
+                <For each=move || study.patients.get() key=|p| (p.id, p.code.clone(), p.name.clone()) let:patient>
+                    {
+                        let id = patient.id.unwrap_or(0);
+                        let details = format!(
+                            "{}{}{}",
+                            patient.name.clone().unwrap_or_default(),
+                            patient.birth_date.as_ref().map(|d| format!(", born {d}")).unwrap_or_default(),
+                            patient.side.map(|s| format!(", affected side: {}", s.label())).unwrap_or_default(),
+                        );
+                        view! {
+                            <li data-testid="patient-item" aria-current=move || (study.selected.get() == Some(id)).then_some("true")>
+                                <button type="button" class="link" data-testid="patient-open" on:click=move |_| {
+                                    study.select(Some(id));
+                                    set_page.set(Page::Trials);
+                                }>
+                                    <span data-testid="patient-code-text">{patient.code.clone()}</span>
+                                </button>
+                                <span class="muted" data-testid="patient-details" hidden=move || !show.get()>{details.clone()}</span>
+                                <Show
+                                    when=move || confirm_delete.get() == Some(id)
+                                    fallback=move || view! { <button type="button" data-testid="patient-delete" on:click=move |_| set_confirm_delete.set(Some(id))>"Delete"</button> }
+                                >
+                                    <span role="alert">"Delete this patient and all their trials? "</span>
+                                    <button type="button" data-testid="patient-delete-confirm" on:click=move |_| { study.delete_patient(id); set_confirm_delete.set(None); }>"Yes, delete"</button>
+                                    <button type="button" on:click=move |_| set_confirm_delete.set(None)>"Keep"</button>
+                                </Show>
+                            </li>
+                        }
+                    }
+                </For>
+            </ul>
+            <Show when=move || study.is_ready() && study.patients.with(Vec::is_empty)>
+                <p class="muted">"No patient yet: add one with New patient."</p>
+            </Show>
         </section>
     }
 }

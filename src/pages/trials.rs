@@ -1,13 +1,77 @@
-//! The Trials page (a placeholder until its issue lands).
+//! The Trials page: a patient's trials, their exports (one by one, or all
+//! as a summary CSV, a workbook or a zip), imports, and the storage used.
 
+use crate::components::TrialList;
+use crate::study::StudyState;
+use jointlab_study::assemble::Disclosure;
 use leptos::prelude::*;
+use wasm_bindgen::JsCast;
+
+fn megabytes(bytes: f64) -> String {
+    format!("{:.1} MB", bytes / 1_000_000.0)
+}
 
 #[component]
 pub fn TrialsPage() -> impl IntoView {
+    let study = expect_context::<StudyState>();
+    let (disclosure, set_disclosure) = signal(Disclosure::default());
+    let patient = move || study.patient();
+    let on_files = move |e: leptos::ev::Event| {
+        let input: web_sys::HtmlInputElement = e.target().unwrap().unchecked_into();
+        let Some(patient_id) = study.selected.get_untracked() else {
+            return;
+        };
+        let files = input
+            .files()
+            .map(|list| {
+                (0..list.length())
+                    .filter_map(|k| list.item(k))
+                    .collect::<Vec<_>>()
+            })
+            .unwrap_or_default();
+        input.set_value("");
+        study.import_files(patient_id, files);
+    };
     view! {
         <section class="panel" data-testid="page-trials">
             <h2>"Trials"</h2>
-            <p>"Recorded trials will be listed here."</p>
+            <div class="toolbar">
+                <label>
+                    "Patient "
+                    <select data-testid="trials-patient" on:change=move |e| study.select(event_target_value(&e).parse().ok())>
+                        <option value="" selected=move || study.selected.get().is_none()>"(choose)"</option>
+                        {move || study.patients.get().into_iter().map(|p| {
+                            let id = p.id.unwrap_or(0);
+                            view! { <option value=id.to_string() selected=move || study.selected.get() == Some(id)>{p.code.clone()}</option> }
+                        }).collect_view()}
+                    </select>
+                </label>
+                <label class="inline">
+                    <input type="checkbox" data-testid="export-identifying" on:change=move |e| set_disclosure.set(Disclosure { identifying: event_target_checked(&e) }) />
+                    " Include names and dates in exports"
+                </label>
+            </div>
+            <Show when=move || patient().is_some() fallback=|| view! { <p class="muted">"Choose a patient, or create one on the Patients page."</p> }>
+                <div class="toolbar">
+                    <button type="button" data-testid="export-summary" on:click=move |_| if let Some(id) = study.selected.get_untracked() { study.export_summary(id, disclosure.get_untracked()) }>"Summary CSV"</button>
+                    <button type="button" data-testid="export-xlsx" on:click=move |_| if let Some(id) = study.selected.get_untracked() { study.export_workbook(id, disclosure.get_untracked()) }>"Excel workbook"</button>
+                    <button type="button" data-testid="export-zip" on:click=move |_| if let Some(id) = study.selected.get_untracked() { study.export_bundle(id, disclosure.get_untracked()) }>"Zip of all trials"</button>
+                    <label class="file-button">
+                        "Import recordings "
+                        <input type="file" accept=".csv,.txt,text/csv,text/plain" multiple data-testid="import-file" on:change=on_files />
+                    </label>
+                </div>
+                <TrialList disclosure />
+            </Show>
+            <p class="message" role="status" data-testid="trials-message">{move || study.message.get().unwrap_or_default()}</p>
+            <p class="muted" data-testid="storage-usage">
+                {move || study.storage.get().map(|s| format!(
+                    "Stored on this device: {} of {} available{}.",
+                    megabytes(s.usage_bytes),
+                    megabytes(s.quota_bytes),
+                    if s.persisted { ", kept even when space runs low" } else { "; the browser may clear it when space runs low" },
+                )).unwrap_or_default()}
+            </p>
         </section>
     }
 }

@@ -3,10 +3,10 @@
 //! a `jointlab-study` type, and every rule about what a record may hold
 //! lives there.
 
+mod operations;
 mod quota;
 mod schema;
-mod store;
 
+pub use operations::{Store, StoreError};
 pub use quota::{estimate, request_persistence, StorageEstimate};
 pub use schema::{DB_NAME, SCHEMA_VERSION};
-pub use store::{Store, StoreError};

@@ -1,0 +1,158 @@
+//! The recording bar on the Live page: patient, trial type, countdown,
+//! `record` / `stop`, the trial timer, markers (buttons, or the keys M for a
+//! repetition and T for the tap) and notes.
+
+use crate::live::controller::{LiveController, Source};
+use crate::study::recording::TrialRequest;
+use crate::study::{RecordingController, RecordingState, StudyState};
+use jointlab_study::MarkerKind;
+use leptos::prelude::*;
+
+/// `mm:ss` (or `-ss` during the countdown).
+fn clock(seconds: f64) -> String {
+    if seconds < 0.0 {
+        return format!("-{:.0}", (-seconds).ceil());
+    }
+    let s = seconds.floor() as u64;
+    format!("{:02}:{:02}", s / 60, s % 60)
+}
+
+#[component]
+pub fn RecordingBar() -> impl IntoView {
+    let study = expect_context::<StudyState>();
+    let rec = expect_context::<RecordingController>();
+    let live = expect_context::<LiveController>();
+    // Kept by the controller, so they survive a visit to another page.
+    let trial_type = rec.trial_type;
+    let countdown_s = rec.countdown_s;
+    let (event_text, set_event_text) = signal(String::new());
+    let busy = move || rec.state.get() != RecordingState::Idle;
+    let recording = move || matches!(rec.state.get(), RecordingState::Recording { .. });
+    let (markers, set_markers) = signal(0usize);
+
+    let start = move |_| {
+        let Some(patient_id) = study.selected.get_untracked() else {
+            rec.message.set(Some(
+                "Choose a patient first (or create one on the Patients page).".into(),
+            ));
+            return;
+        };
+        let source = match live.source.get_untracked() {
+            Source::Demo => "demo",
+            Source::Serial => "serial",
+            Source::None => {
+                rec.message.set(Some(
+                    "Connect the receiver or start the demo first: there is no data to record."
+                        .into(),
+                ));
+                return;
+            }
+        };
+        let types = study.trial_types();
+        let chosen = trial_type.get_untracked();
+        let trial_type = if chosen.is_empty() {
+            types.first().cloned().unwrap_or_else(|| "Trial".into())
+        } else {
+            chosen
+        };
+        let roles = live.snapshot.with_untracked(|s| s.roles);
+        set_markers.set(0);
+        rec.record(
+            TrialRequest {
+                patient_id,
+                trial_type,
+                roles,
+                source: source.into(),
+            },
+            countdown_s.get_untracked(),
+        );
+    };
+    let mark = move |kind: MarkerKind, text: String| {
+        rec.mark(kind, &text);
+        set_markers.set(rec.marker_count());
+    };
+    // Marker keys, unless the user is typing in a field.
+    let keys = window_event_listener(leptos::ev::keydown, move |e| {
+        if !matches!(rec.state.get_untracked(), RecordingState::Recording { .. }) || e.repeat() {
+            return;
+        }
+        let typing = e
+            .target()
+            .and_then(|t| wasm_bindgen::JsCast::dyn_into::<web_sys::Element>(t).ok())
+            .is_some_and(|el| matches!(el.tag_name().as_str(), "INPUT" | "TEXTAREA" | "SELECT"));
+        if typing {
+            return;
+        }
+        match e.key().as_str() {
+            "m" | "M" => mark(MarkerKind::Repetition, String::new()),
+            "t" | "T" => mark(MarkerKind::Tap, String::new()),
+            _ => {}
+        }
+    });
+    on_cleanup(move || keys.remove());
+
+    view! {
+        <section class="recording-bar" aria-label="Recording">
+            <h3>"Record a trial"</h3>
+            <div class="toolbar">
+                <label>
+                    "Patient "
+                    <select data-testid="record-patient" disabled=busy on:change=move |e| {
+                        study.select(event_target_value(&e).parse().ok());
+                    }>
+                        <option value="" selected=move || study.selected.get().is_none()>"(choose)"</option>
+                        {move || study.patients.get().into_iter().map(|p| {
+                            let id = p.id.unwrap_or(0);
+                            view! { <option value=id.to_string() selected=move || study.selected.get() == Some(id)>{p.code.clone()}</option> }
+                        }).collect_view()}
+                    </select>
+                </label>
+                <label>
+                    "Trial type "
+                    <select data-testid="record-type" disabled=busy on:change=move |e| trial_type.set(event_target_value(&e))>
+                        {move || study.trial_types().into_iter().map(|t| {
+                            let value = t.clone();
+                            view! { <option value=value.clone() selected=move || trial_type.get() == value>{t}</option> }
+                        }).collect_view()}
+                    </select>
+                </label>
+                <label>
+                    "Countdown "
+                    <select data-testid="record-countdown" disabled=busy on:change=move |e| countdown_s.set(event_target_value(&e).parse().unwrap_or(0.0))>
+                        {[0.0, 3.0, 5.0].into_iter().map(|s| view! {
+                            <option value=s.to_string() selected=move || countdown_s.get() == s>{if s == 0.0 { "none".to_string() } else { format!("{s} s") }}</option>
+                        }).collect_view()}
+                    </select>
+                </label>
+                <button type="button" class="record" data-testid="record" disabled=busy on:click=start>"● Record"</button>
+                <button type="button" data-testid="stop" disabled=move || !busy() on:click=move |_| rec.stop()>"■ Stop"</button>
+                <span class="timer" data-testid="record-timer" aria-live="off">{move || if busy() { clock(rec.elapsed_s.get()) } else { "--:--".into() }}</span>
+                <span
+                    data-testid="record-samples"
+                    data-samples=move || rec.samples.get().to_string()
+                    data-stored=move || rec.stored_samples.get().to_string()
+                >
+                    {move || if busy() { format!("{} samples ({} stored)", rec.samples.get(), rec.stored_samples.get()) } else { String::new() }}
+                </span>
+            </div>
+            <div class="toolbar" hidden=move || !recording()>
+                <button type="button" data-testid="mark-repetition" on:click=move |_| mark(MarkerKind::Repetition, String::new())>"Repetition (M)"</button>
+                <button type="button" data-testid="mark-tap" on:click=move |_| mark(MarkerKind::Tap, String::new())>"Tap (T)"</button>
+                <label>
+                    "Event "
+                    <input type="text" data-testid="mark-text" prop:value=event_text on:input=move |e| set_event_text.set(event_target_value(&e)) />
+                </label>
+                <button type="button" data-testid="mark-event" on:click=move |_| {
+                    mark(MarkerKind::Event, event_text.get_untracked());
+                    set_event_text.set(String::new());
+                }>"Add event"</button>
+                <span data-testid="marker-count">{move || format!("{} markers", markers.get())}</span>
+            </div>
+            <label class="block">
+                "Notes"
+                <textarea data-testid="record-notes" rows="2" prop:value=move || rec.notes.get() on:input=move |e| rec.notes.set(event_target_value(&e))></textarea>
+            </label>
+            <p class="message" data-testid="record-message" role="status" aria-live="polite">{move || rec.message.get().unwrap_or_default()}</p>
+        </section>
+    }
+}

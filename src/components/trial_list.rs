@@ -1,0 +1,98 @@
+//! A patient's trials (`trial-list`): date, type, duration, samples, loss,
+//! range of motion and status, with exports, resume or close for an
+//! interrupted trial, and a delete that asks first.
+
+use crate::study::{local_time, RecordingController, StudyState};
+use jointlab_study::assemble::Disclosure;
+use jointlab_study::{Trial, TrialStatus};
+use leptos::prelude::*;
+
+#[component]
+pub fn TrialList(disclosure: ReadSignal<Disclosure>) -> impl IntoView {
+    let study = expect_context::<StudyState>();
+    let trials = study.trials;
+    view! {
+        <table class="trial-list" data-testid="trial-list">
+            <caption class="muted">{move || format!("{} trials", trials.with(Vec::len))}</caption>
+            <thead>
+                <tr>
+                    <th scope="col">"Trial"</th>
+                    <th scope="col">"Date"</th>
+                    <th scope="col">"Type"</th>
+                    <th scope="col">"Duration"</th>
+                    <th scope="col">"Samples"</th>
+                    <th scope="col">"Loss"</th>
+                    <th scope="col">"Range of motion"</th>
+                    <th scope="col">"Status"</th>
+                    <th scope="col">"Actions"</th>
+                </tr>
+            </thead>
+            <tbody>
+                <For each=move || trials.get() key=|t| (t.id, t.samples, t.status.label(), t.rom.is_some(), t.was_interrupted) let:trial>
+                    <TrialRow trial disclosure />
+                </For>
+            </tbody>
+        </table>
+    }
+}
+
+#[component]
+fn TrialRow(trial: Trial, disclosure: ReadSignal<Disclosure>) -> impl IntoView {
+    let study = expect_context::<StudyState>();
+    let rec = expect_context::<RecordingController>();
+    let (confirming, set_confirming) = signal(false);
+    let id = trial.id.unwrap_or(0);
+    let rom = trial.rom.as_ref().map_or("—".to_string(), |r| {
+        format!(
+            "{:.1}° (flexion {:.1}°, extension {:.1}°)",
+            r.range_deg, r.max_flexion_deg, r.max_extension_deg
+        )
+    });
+    let status = match (trial.status, trial.was_interrupted) {
+        (TrialStatus::Complete, true) => "complete (was interrupted)".to_string(),
+        (s, _) => s.label().to_string(),
+    };
+    let gaps = trial
+        .gaps
+        .iter()
+        .map(|g| {
+            format!(
+                "{:.1} s missing at {:.0}:{:02.0}",
+                g.length_s,
+                (g.at_s / 60.0).floor(),
+                g.at_s % 60.0
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ");
+    let interrupted = trial.status == TrialStatus::Interrupted;
+    let (t1, t2, t3, t4) = (trial.clone(), trial.clone(), trial.clone(), trial.clone());
+    view! {
+        <tr data-testid=format!("trial-{id}") data-status=trial.status.label() data-samples=trial.samples.to_string()>
+            <td>{id}</td>
+            <td>{local_time(trial.started_epoch_ms)}</td>
+            <td>{trial.trial_type.clone()}</td>
+            <td>{format!("{:.1} s", trial.duration_s)}</td>
+            <td data-testid="trial-samples">{trial.samples}</td>
+            <td>{format!("{:.2} %", trial.loss_percent())}</td>
+            <td>{rom}</td>
+            <td data-testid="trial-status">{status}<br /><span class="muted">{gaps}</span></td>
+            <td class="actions">
+                <button type="button" data-testid="export-csv" on:click=move |_| study.export_recording(t1.clone(), disclosure.get_untracked())>"Raw CSV"</button>
+                <button type="button" data-testid="export-processed" on:click=move |_| study.export_processed(t2.clone(), disclosure.get_untracked())>"Angles CSV"</button>
+                <Show when=move || interrupted>
+                    <button type="button" data-testid="trial-resume" on:click={ let t = t3.clone(); move |_| rec.resume(t.clone()) }>"Resume"</button>
+                    <button type="button" data-testid="trial-close" on:click={ let t = t4.clone(); move |_| rec.close(t.clone()) }>"Close"</button>
+                </Show>
+                <Show
+                    when=move || confirming.get()
+                    fallback=move || view! { <button type="button" data-testid="trial-delete" on:click=move |_| set_confirming.set(true)>"Delete"</button> }
+                >
+                    <span role="alert">"Delete this trial and its data? "</span>
+                    <button type="button" data-testid="trial-delete-confirm" on:click=move |_| study.delete_trial(id)>"Yes, delete"</button>
+                    <button type="button" data-testid="trial-delete-cancel" on:click=move |_| set_confirming.set(false)>"Keep"</button>
+                </Show>
+            </td>
+        </tr>
+    }
+}

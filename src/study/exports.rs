@@ -1,0 +1,261 @@
+//! The files a user takes away or brings in, built from the store by
+//! `jointlab-study` and handed to [`download::save`](super::download::save).
+
+use super::{download, epoch_ms, iso_time, StudyState};
+use crate::store::Store;
+use jointlab_fusion::Method;
+use jointlab_study::assemble::{self, Disclosure, Identity};
+use jointlab_study::export::{
+    bundle, file_stem, processed, safe_name, summary, workbook, TrialRef,
+};
+use jointlab_study::{import, process, Patient, Trial};
+use leptos::prelude::*;
+
+/// What an export needs about a trial's patient.
+fn identity(patient: &Patient, trial: &Trial) -> Identity {
+    Identity {
+        name: patient.name.clone().filter(|n| !n.trim().is_empty()),
+        birth_date: patient.birth_date.clone().filter(|d| !d.is_empty()),
+        started_at: Some(iso_time(trial.started_epoch_ms)),
+    }
+}
+
+async fn recording_text(
+    store: &Store,
+    patient: &Patient,
+    trial: &Trial,
+    disclosure: Disclosure,
+) -> Result<String, String> {
+    let id = trial.id.ok_or("the trial has no id")?;
+    let chunks = store.chunks(id).await.map_err(|e| e.to_string())?;
+    let meta = assemble::metadata(trial, &patient.code, disclosure, &identity(patient, trial));
+    assemble::recording_csv(&meta, trial, &chunks).map_err(|e| e.to_string())
+}
+
+/// The processed angles of a trial (best method), or why there are none.
+async fn angles(store: &Store, trial: &Trial) -> Result<jointlab_fusion::AngleSeries, String> {
+    let id = trial.id.ok_or("the trial has no id")?;
+    let chunks = store.chunks(id).await.map_err(|e| e.to_string())?;
+    let recording = assemble::recording(trial, &chunks).map_err(|e| e.to_string())?;
+    process::angles(trial, &recording, Method::Best)
+}
+
+impl StudyState {
+    fn report(&self, result: Result<String, String>) {
+        self.message.set(Some(match result {
+            Ok(done) => done,
+            Err(e) => format!("Export failed: {e}"),
+        }));
+    }
+
+    fn context(&self, patient_id: u32) -> Result<(Store, Patient), String> {
+        let store = self.store().ok_or("storage is not open")?;
+        let patient = self
+            .patient_untracked(patient_id)
+            .ok_or("the patient is gone")?;
+        Ok((store, patient))
+    }
+
+    /// The trial's Recording CSV (contracts.md section 2), rows exactly as stored.
+    pub fn export_recording(&self, trial: Trial, disclosure: Disclosure) {
+        let state = *self;
+        leptos::task::spawn_local(async move {
+            let result = async {
+                let (store, patient) = state.context(trial.patient_id)?;
+                let text = recording_text(&store, &patient, &trial, disclosure).await?;
+                let name = format!("{}.csv", file_stem(&patient.code, &trial));
+                download::save(&name, "text/csv", text.as_bytes())?;
+                Ok(format!("Saved {name}."))
+            }
+            .await;
+            state.report(result);
+        });
+    }
+
+    /// The trial's angles with units and convention.
+    pub fn export_processed(&self, trial: Trial, disclosure: Disclosure) {
+        let state = *self;
+        leptos::task::spawn_local(async move {
+            let result = async {
+                let (store, patient) = state.context(trial.patient_id)?;
+                let series = angles(&store, &trial).await?;
+                let ident = identity(&patient, &trial);
+                let t = TrialRef {
+                    trial: &trial,
+                    patient_code: &patient.code,
+                    identity: &ident,
+                };
+                let text = processed::processed_csv(t, Method::Best, &series, disclosure);
+                let name = format!("{}_angles.csv", file_stem(&patient.code, &trial));
+                download::save(&name, "text/csv", text.as_bytes())?;
+                Ok(format!("Saved {name}."))
+            }
+            .await;
+            state.report(result);
+        });
+    }
+
+    /// One row per trial of the patient.
+    pub fn export_summary(&self, patient_id: u32, disclosure: Disclosure) {
+        let state = *self;
+        leptos::task::spawn_local(async move {
+            let result = async {
+                let (store, patient) = state.context(patient_id)?;
+                let trials = store
+                    .trials_of(patient_id)
+                    .await
+                    .map_err(|e| e.to_string())?;
+                let idents: Vec<Identity> = trials.iter().map(|t| identity(&patient, t)).collect();
+                let refs: Vec<TrialRef> = trials
+                    .iter()
+                    .zip(&idents)
+                    .map(|(trial, identity)| TrialRef {
+                        trial,
+                        patient_code: &patient.code,
+                        identity,
+                    })
+                    .collect();
+                let text = summary::summary_csv(&refs, disclosure);
+                let name = format!("{}_summary.csv", safe_name(&patient.code));
+                download::save(&name, "text/csv", text.as_bytes())?;
+                Ok(format!("Saved {name}."))
+            }
+            .await;
+            state.report(result);
+        });
+    }
+
+    /// The workbook: a summary sheet and each trial's angles.
+    pub fn export_workbook(&self, patient_id: u32, disclosure: Disclosure) {
+        let state = *self;
+        leptos::task::spawn_local(async move {
+            let result = async {
+                let (store, patient) = state.context(patient_id)?;
+                let trials = store
+                    .trials_of(patient_id)
+                    .await
+                    .map_err(|e| e.to_string())?;
+                let mut series = Vec::new();
+                for t in &trials {
+                    series.push(angles(&store, t).await.ok());
+                }
+                let idents: Vec<Identity> = trials.iter().map(|t| identity(&patient, t)).collect();
+                let refs: Vec<TrialRef> = trials
+                    .iter()
+                    .zip(&idents)
+                    .map(|(trial, identity)| TrialRef {
+                        trial,
+                        patient_code: &patient.code,
+                        identity,
+                    })
+                    .collect();
+                let sheets: Vec<Option<&jointlab_fusion::AngleSeries>> =
+                    series.iter().map(Option::as_ref).collect();
+                let bytes = workbook::workbook(&refs, &sheets, Method::Best.name(), disclosure)
+                    .map_err(|e| e.to_string())?;
+                let name = format!("{}.xlsx", safe_name(&patient.code));
+                download::save(
+                    &name,
+                    "application/vnd.openxmlformats-officedocument.spreadsheetml.sheet",
+                    &bytes,
+                )?;
+                Ok(format!("Saved {name}."))
+            }
+            .await;
+            state.report(result);
+        });
+    }
+
+    /// A zip of every trial of the patient: raw, processed, summary.
+    pub fn export_bundle(&self, patient_id: u32, disclosure: Disclosure) {
+        let state = *self;
+        leptos::task::spawn_local(async move {
+            let result = async {
+                let (store, patient) = state.context(patient_id)?;
+                let trials = store
+                    .trials_of(patient_id)
+                    .await
+                    .map_err(|e| e.to_string())?;
+                let mut entries = Vec::new();
+                let idents: Vec<Identity> = trials.iter().map(|t| identity(&patient, t)).collect();
+                for (trial, ident) in trials.iter().zip(&idents) {
+                    let stem = file_stem(&patient.code, trial);
+                    let raw = recording_text(&store, &patient, trial, disclosure).await?;
+                    entries.push(bundle::Entry {
+                        path: format!("recordings/{stem}.csv"),
+                        bytes: raw.into_bytes(),
+                    });
+                    if let Ok(series) = angles(&store, trial).await {
+                        let t = TrialRef {
+                            trial,
+                            patient_code: &patient.code,
+                            identity: ident,
+                        };
+                        let text = processed::processed_csv(t, Method::Best, &series, disclosure);
+                        entries.push(bundle::Entry {
+                            path: format!("processed/{stem}_angles.csv"),
+                            bytes: text.into_bytes(),
+                        });
+                    }
+                }
+                let refs: Vec<TrialRef> = trials
+                    .iter()
+                    .zip(&idents)
+                    .map(|(trial, identity)| TrialRef {
+                        trial,
+                        patient_code: &patient.code,
+                        identity,
+                    })
+                    .collect();
+                entries.push(bundle::Entry {
+                    path: "summary.csv".into(),
+                    bytes: summary::summary_csv(&refs, disclosure).into_bytes(),
+                });
+                let bytes = bundle::bundle(&entries).map_err(|e| e.to_string())?;
+                let name = format!("{}_trials.zip", safe_name(&patient.code));
+                download::save(&name, "application/zip", &bytes)?;
+                Ok(format!("Saved {name} ({} trials).", trials.len()))
+            }
+            .await;
+            state.report(result);
+        });
+    }
+
+    /// Imports files as trials of the patient. Each file is validated whole
+    /// first; a bad one is named with its line and nothing of it is stored.
+    pub fn import_files(&self, patient_id: u32, files: Vec<web_sys::File>) {
+        let state = *self;
+        leptos::task::spawn_local(async move {
+            let Some(store) = state.store() else { return };
+            let default_type = "Imported".to_string();
+            let mut report = Vec::new();
+            for file in files {
+                let name = file.name();
+                let bytes = match wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await {
+                    Ok(buffer) => js_sys::Uint8Array::new(&buffer).to_vec(),
+                    Err(_) => {
+                        report.push(format!("{name}: the file could not be read"));
+                        continue;
+                    }
+                };
+                match import::import(&name, &bytes, patient_id, &default_type, epoch_ms()) {
+                    Ok(imported) => {
+                        match store.import_trial(&imported.trial, &imported.chunks).await {
+                            Ok(id) => {
+                                report.push(format!(
+                                    "{name}: imported as trial {id} ({} samples)",
+                                    imported.trial.samples
+                                ));
+                                report.extend(imported.warnings);
+                            }
+                            Err(e) => report.push(format!("{name}: {e}")),
+                        }
+                    }
+                    Err(e) => report.push(format!("Not imported: {e}")),
+                }
+            }
+            state.message.set(Some(report.join("\n")));
+            state.reload_trials().await;
+        });
+    }
+}

@@ -1,0 +1,375 @@
+//! The trial being recorded: packets from the live session go into a
+//! [`TrialRecorder`]; every half second its chunk and the trial's counts go
+//! to the store together. `stop` stores the rest and the range of motion.
+
+use super::liveness::TrialLock;
+use super::{epoch_ms, StudyState};
+use crate::live::controller::now_ms;
+use crate::store::Store;
+use jointlab_fusion::Roles;
+use jointlab_protocol::Packet;
+use jointlab_study::recorder::{PendingChunk, TrialRecorder};
+use jointlab_study::{assemble, process, Chunk, MarkerKind, Trial, TrialStatus};
+use leptos::prelude::*;
+
+/// Where the recording stands.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RecordingState {
+    Idle,
+    /// Counting down to the start (host ms).
+    Countdown {
+        until_ms: f64,
+    },
+    /// Creating the trial record.
+    Starting,
+    Recording {
+        trial_id: u32,
+    },
+}
+
+/// What `record` asked for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrialRequest {
+    pub patient_id: u32,
+    pub trial_type: String,
+    pub roles: Option<Roles>,
+    /// `demo` or `serial`.
+    pub source: String,
+}
+
+struct Active {
+    trial: Trial,
+    /// Tells other tabs this trial is being recorded.
+    lock: TrialLock,
+    recorder: TrialRecorder,
+    /// The session's malformed count when recording began.
+    malformed_at_start: u64,
+}
+
+/// A cheap, copyable handle.
+#[derive(Clone, Copy)]
+pub struct RecordingController {
+    study: StudyState,
+    active: StoredValue<Option<Active>, LocalStorage>,
+    request: StoredValue<Option<TrialRequest>, LocalStorage>,
+    pub state: RwSignal<RecordingState>,
+    /// Seconds since the start (or left in the countdown, negative).
+    pub elapsed_s: RwSignal<f64>,
+    /// Rows received in this trial (stored or about to be).
+    pub samples: RwSignal<u64>,
+    /// Rows safely in the store.
+    pub stored_samples: RwSignal<u64>,
+    pub message: RwSignal<Option<String>>,
+    pub notes: RwSignal<String>,
+    /// The trial type chosen for the next trial (empty: the study's first).
+    pub trial_type: RwSignal<String>,
+    /// The countdown before the next trial, s (0: none).
+    pub countdown_s: RwSignal<f64>,
+}
+
+impl RecordingController {
+    pub fn new(study: StudyState) -> Self {
+        Self {
+            study,
+            active: StoredValue::new_local(None),
+            request: StoredValue::new_local(None),
+            state: RwSignal::new(RecordingState::Idle),
+            elapsed_s: RwSignal::new(0.0),
+            samples: RwSignal::new(0),
+            stored_samples: RwSignal::new(0),
+            message: RwSignal::new(None),
+            notes: RwSignal::new(String::new()),
+            trial_type: RwSignal::new(String::new()),
+            countdown_s: RwSignal::new(0.0),
+        }
+    }
+
+    pub fn is_recording(&self) -> bool {
+        !matches!(self.state.get_untracked(), RecordingState::Idle)
+    }
+
+    /// `record`: after `countdown_s` (0 for none), a new trial.
+    pub fn record(&self, request: TrialRequest, countdown_s: f64) {
+        if self.is_recording() {
+            return;
+        }
+        self.request.set_value(Some(request));
+        self.message.set(None);
+        self.samples.set(0);
+        self.stored_samples.set(0);
+        if countdown_s > 0.0 {
+            self.state.set(RecordingState::Countdown {
+                until_ms: now_ms() + countdown_s * 1000.0,
+            });
+            self.elapsed_s.set(-countdown_s);
+        } else {
+            self.begin();
+        }
+    }
+
+    fn begin(&self) {
+        let Some(request) = self.request.get_value() else {
+            return;
+        };
+        let Some(store) = self.study.store() else {
+            self.fail("storage is not open, so nothing can be recorded");
+            return;
+        };
+        self.state.set(RecordingState::Starting);
+        let now = epoch_ms();
+        let trial = Trial {
+            id: None,
+            patient_id: request.patient_id,
+            trial_type: request.trial_type,
+            status: TrialStatus::Recording,
+            started_epoch_ms: now,
+            updated_epoch_ms: now,
+            duration_s: 0.0,
+            samples: 0,
+            lost: 0,
+            malformed: 0,
+            chunks: 0,
+            hand: request.roles.map(|r| r.hand.to_string()),
+            forearm: request.roles.map(|r| r.forearm.to_string()),
+            markers: Vec::new(),
+            gaps: Vec::new(),
+            notes: self.notes.get_untracked(),
+            source: request.source,
+            metadata: Vec::new(),
+            rom: None,
+            was_interrupted: false,
+        };
+        let controller = *self;
+        leptos::task::spawn_local(async move {
+            match store.add_trial(&trial).await {
+                Ok(id) => {
+                    let mut trial = trial;
+                    trial.id = Some(id);
+                    controller.activate(trial, TrialRecorder::start(now_ms()));
+                    controller.study.reload_trials().await;
+                }
+                Err(e) => controller.fail(&e.to_string()),
+            }
+        });
+    }
+
+    fn activate(&self, trial: Trial, recorder: TrialRecorder) {
+        let id = trial.id.unwrap_or(0);
+        self.samples.set(trial.samples);
+        self.stored_samples.set(trial.samples);
+        self.active.set_value(Some(Active {
+            lock: TrialLock::hold(id),
+            trial,
+            recorder,
+            malformed_at_start: u64::MAX,
+        }));
+        self.state.set(RecordingState::Recording { trial_id: id });
+    }
+
+    /// Ends the active trial here (its lock released), without storing more.
+    fn drop_active(&self) {
+        if let Some(active) = self.active.try_update_value(Option::take).flatten() {
+            active.lock.release();
+        }
+    }
+
+    fn fail(&self, why: &str) {
+        self.drop_active();
+        self.state.set(RecordingState::Idle);
+        self.message.set(Some(format!("Not recording: {why}")));
+    }
+
+    /// Every packet the live session accepts, while recording.
+    pub fn on_packet(&self, packet: &Packet, host_ms: f64) {
+        self.active.update_value(|a| {
+            if let Some(a) = a {
+                a.recorder.push(packet, host_ms);
+            }
+        });
+    }
+
+    /// The display-rate tick: the countdown, the counters, a due chunk.
+    pub fn tick(&self, now: f64, malformed_total: u64) {
+        if let RecordingState::Countdown { until_ms } = self.state.get_untracked() {
+            self.elapsed_s.set(((now - until_ms) / 1000.0).min(0.0));
+            if now >= until_ms {
+                self.begin();
+            }
+            return;
+        }
+        let notes = self.notes.get_untracked();
+        let due = self
+            .active
+            .try_update_value(|a| {
+                let a = a.as_mut()?;
+                if a.malformed_at_start == u64::MAX {
+                    a.malformed_at_start = malformed_total;
+                }
+                a.recorder
+                    .count_malformed(malformed_total.saturating_sub(a.malformed_at_start));
+                a.malformed_at_start = malformed_total;
+                self.elapsed_s.set(a.recorder.elapsed_s(now));
+                self.samples.set(a.recorder.samples());
+                let chunk = a.recorder.take_due_chunk(now)?;
+                a.recorder.update(&mut a.trial, epoch_ms());
+                a.trial.notes = notes;
+                Some((a.trial.clone(), chunk))
+            })
+            .flatten();
+        if let Some((trial, chunk)) = due {
+            self.write(trial, chunk, false);
+        }
+    }
+
+    /// Stores a chunk and its trial record; a failure stops the recording
+    /// and says why, keeping all that was stored.
+    fn write(&self, trial: Trial, chunk: PendingChunk, last: bool) {
+        let Some(store) = self.study.store() else {
+            return;
+        };
+        let controller = *self;
+        leptos::task::spawn_local(async move {
+            let id = trial.id.unwrap_or(0);
+            let chunk = Chunk {
+                trial_id: id,
+                seq: chunk.seq,
+                rows: chunk.rows,
+                text: chunk.text,
+            };
+            match store.append_chunk(&trial, &chunk).await {
+                Ok(()) => {
+                    controller.stored_samples.set(trial.samples);
+                    if last {
+                        controller.finish(store, trial).await;
+                    }
+                }
+                Err(e) => {
+                    let kept = controller.stored_samples.get_untracked();
+                    let why = if e.is_quota() {
+                        "the device's storage is full".to_string()
+                    } else {
+                        e.to_string()
+                    };
+                    controller.drop_active();
+                    controller.state.set(RecordingState::Idle);
+                    controller.message.set(Some(format!(
+                        "Recording stopped: {why}. The {kept} samples stored before are kept; free some space, then resume the trial."
+                    )));
+                    let mut interrupted = trial;
+                    interrupted.status = TrialStatus::Interrupted;
+                    interrupted.was_interrupted = true;
+                    interrupted.samples = kept;
+                    interrupted.chunks = chunk.seq;
+                    let _ = store.save_trial(&interrupted).await;
+                    controller.study.reload_trials().await;
+                }
+            }
+        });
+    }
+
+    /// `stop`: stores the last rows, closes the trial, works out its range of motion.
+    pub fn stop(&self) {
+        if matches!(self.state.get_untracked(), RecordingState::Countdown { .. }) {
+            self.state.set(RecordingState::Idle);
+            return;
+        }
+        let now = now_ms();
+        let notes = self.notes.get_untracked();
+        let Some(mut active) = self.active.try_update_value(Option::take).flatten() else {
+            return;
+        };
+        self.state.set(RecordingState::Idle);
+        let chunk = active.recorder.take_chunk(now);
+        active.lock.release();
+        active.recorder.update(&mut active.trial, epoch_ms());
+        active.trial.notes = notes;
+        active.trial.status = TrialStatus::Complete;
+        match chunk {
+            Some(chunk) => self.write(active.trial, chunk, true),
+            None => {
+                let Some(store) = self.study.store() else {
+                    return;
+                };
+                let controller = *self;
+                leptos::task::spawn_local(
+                    async move { controller.finish(store, active.trial).await },
+                );
+            }
+        }
+    }
+
+    /// Saves a closed trial with its range of motion, then refreshes the list.
+    async fn finish(&self, store: Store, mut trial: Trial) {
+        if let Some(id) = trial.id {
+            if let Ok(chunks) = store.chunks(id).await {
+                if let Ok(recording) = assemble::recording(&trial, &chunks) {
+                    trial.rom = process::range_of_motion(&trial, &recording);
+                }
+            }
+        }
+        if let Err(e) = store.save_trial(&trial).await {
+            self.message.set(Some(e.to_string()));
+        } else {
+            self.message.set(Some(format!(
+                "Trial {} saved: {} samples, {:.1} s.",
+                trial.id.unwrap_or(0),
+                trial.samples,
+                trial.duration_s
+            )));
+        }
+        self.study.reload_trials().await;
+    }
+
+    /// A marker at this instant.
+    pub fn mark(&self, kind: MarkerKind, text: &str) {
+        let now = now_ms();
+        self.active.update_value(|a| {
+            if let Some(a) = a {
+                a.recorder.mark(kind, text, now);
+            }
+        });
+    }
+
+    /// Markers placed so far in this trial.
+    pub fn marker_count(&self) -> usize {
+        self.active
+            .with_value(|a| a.as_ref().map_or(0, |a| a.recorder.markers().len()))
+    }
+
+    /// Carries on an interrupted trial from now (the time between is a gap).
+    pub fn resume(&self, mut trial: Trial) {
+        if self.is_recording() {
+            self.message
+                .set(Some("A trial is already being recorded.".into()));
+            return;
+        }
+        let recorder = TrialRecorder::resume(&trial, now_ms(), epoch_ms());
+        trial.status = TrialStatus::Recording;
+        trial.was_interrupted = true;
+        trial.updated_epoch_ms = epoch_ms();
+        self.notes.set(trial.notes.clone());
+        self.message
+            .set(Some(format!("Resumed trial {}.", trial.id.unwrap_or(0))));
+        let Some(store) = self.study.store() else {
+            return;
+        };
+        let controller = *self;
+        let saved = trial.clone();
+        self.activate(trial, recorder);
+        leptos::task::spawn_local(async move {
+            let _ = store.save_trial(&saved).await;
+            controller.study.reload_trials().await;
+        });
+    }
+
+    /// Closes an interrupted trial as it is.
+    pub fn close(&self, mut trial: Trial) {
+        let Some(store) = self.study.store() else {
+            return;
+        };
+        trial.status = TrialStatus::Complete;
+        trial.was_interrupted = true;
+        let controller = *self;
+        leptos::task::spawn_local(async move { controller.finish(store, trial).await });
+    }
+}

@@ -1,0 +1,176 @@
+// Patients and trials in a real browser with real IndexedDB: record, reload,
+// export, a closed tab mid-recording, imports good and bad, and a hostile name.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { tmpdir } from 'node:os';
+import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial } from './support.mjs';
+
+const app = useServedApp();
+const work = mkdtempSync(join(tmpdir(), 'jointlab-trials-'));
+
+/** Creates a patient on the Patients page; it becomes the selected one. */
+async function createPatient(page, code, name) {
+  await page.getByTestId('nav-patients').click();
+  await page.getByTestId('patient-new').click();
+  await page.getByTestId('patient-code').fill(code);
+  if (name) await page.getByTestId('patient-name').fill(name);
+  await page.getByTestId('patient-save').click();
+  await page.getByTestId('patient-code-text').filter({ hasText: code }).first().waitFor();
+}
+
+/** Opens the Trials page on the patient with this code. */
+async function openTrials(page, code) {
+  await page.getByTestId('nav-trials').click();
+  await page.getByTestId('trials-patient').selectOption({ label: code });
+  await page.getByTestId('trial-list').waitFor();
+}
+
+/** Records for `ms` from whatever source is running; returns the counters just before stop. */
+async function recordFor(page, ms) {
+  await page.getByTestId('nav-live').click();
+  await page.getByTestId('record').click();
+  await page.waitForFunction(() => Number(document.querySelector('[data-testid="record-samples"]').dataset.samples) > 0, null, { timeout: 5000 });
+  await page.waitForTimeout(ms);
+  const counters = await page.getByTestId('record-samples').evaluate((el) => ({ ...el.dataset }));
+  return counters;
+}
+
+/** Clicks an export button and returns the downloaded file's name and text. */
+async function download(page, locator) {
+  const [file] = await Promise.all([page.waitForEvent('download'), locator.click()]);
+  const path = await file.path();
+  return { name: file.suggestedFilename(), text: readFileSync(path, 'utf8'), path };
+}
+
+const dataRows = (csv) => csv.split('\n').filter((l) => l && !l.startsWith('#') && !l.startsWith('host_ms'));
+
+test('record 10 s of demo, reload, and the trial is there with the same sample count', async () => {
+  const page = await app.context.newPage();
+  await page.goto(app.server.url);
+  await createPatient(page, 'CP-RELOAD', 'Ada Example');
+  await page.getByTestId('nav-live').click();
+  await page.getByTestId('demo').click();
+  await page.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 10000 });
+  await page.getByTestId('record-type').selectOption({ label: 'Shaking task' });
+  await recordFor(page, 10000);
+  await page.getByTestId('mark-repetition').click();
+  await page.keyboard.press('m');
+  await page.getByTestId('stop').click();
+  await page.getByTestId('record-message').filter({ hasText: 'saved' }).waitFor({ timeout: 10000 });
+  await openTrials(page, 'CP-RELOAD');
+  const row = page.locator('[data-testid^="trial-"][data-status="complete"]').first();
+  await row.waitFor();
+  const samples = Number(await row.getAttribute('data-samples'));
+  assert.ok(samples > 10 * 200 * 0.9, `about 10 s of two sensors at 100 Hz: ${samples}`);
+  assert.match(await row.textContent(), /Shaking task/);
+  assert.match(await row.textContent(), /flexion/, 'the range of motion is worked out at stop');
+  await screenshot(page, 'trials-list');
+
+  await page.reload();
+  await openTrials(page, 'CP-RELOAD');
+  const again = page.locator('[data-testid^="trial-"][data-status="complete"]').first();
+  await again.waitFor();
+  assert.equal(Number(await again.getAttribute('data-samples')), samples, 'the same count after a reload');
+
+  const raw = await download(page, again.getByTestId('export-csv'));
+  assert.match(raw.name, /^CP-RELOAD_trial-\d+_Shaking-task\.csv$/);
+  assert.equal(dataRows(raw.text).length, samples, 'the export holds every stored row');
+  assert.match(raw.text, /^# patient=CP-RELOAD$/m);
+  assert.ok(!raw.text.includes('Ada'), 'de-identified by default');
+  assert.ok(!/started_at/.test(raw.text), 'no wall-clock date by default');
+  const summary = await download(page, page.getByTestId('export-summary'));
+  assert.match(summary.text.split('\n')[1], /^CP-RELOAD,\d+,Shaking task,complete,/);
+  const book = await download(page, page.getByTestId('export-xlsx'));
+  assert.equal(readFileSync(book.path).subarray(0, 2).toString(), 'PK', 'an XLSX is a zip');
+  await page.getByTestId('export-identifying').check();
+  const named = await download(page, again.getByTestId('export-csv'));
+  assert.match(named.text, /^# patient_name=Ada Example$/m, 'names only on opt-in');
+  await page.close();
+});
+
+test('the exported CSV holds exactly the lines streamed', async () => {
+  jointlab('simulate', '--scenario', 'fixed-angle-30', '--seed', '5', '-o', work);
+  const lines = replayOf(join(work, 'fixed-angle-30.rec.csv'));
+  const page = await pageWithFakeSerial(app.context, lines);
+  await page.goto(app.server.url);
+  await createPatient(page, 'CP-EXACT');
+  await page.getByTestId('nav-live').click();
+  await page.getByTestId('connect').click();
+  await page.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 5000 });
+  await recordFor(page, 5000);
+  await page.getByTestId('stop').click();
+  await page.getByTestId('record-message').filter({ hasText: 'saved' }).waitFor({ timeout: 10000 });
+  await openTrials(page, 'CP-EXACT');
+  const row = page.locator('[data-testid^="trial-"]').first();
+  const { text } = await download(page, row.getByTestId('export-csv'));
+  const exported = dataRows(text).map((r) => r.slice(r.indexOf(',') + 1));
+  const streamed = lines.map(([, l]) => l.trim()).filter((l) => /^\d\d,/.test(l));
+  const start = streamed.indexOf(exported[0]);
+  assert.ok(start >= 0, 'the first exported row is a streamed line');
+  assert.ok(exported.length > 900, `5 s of two sensors: ${exported.length}`);
+  assert.deepEqual(exported, streamed.slice(start, start + exported.length), 'every line, once, in order, unaltered');
+  await page.close();
+});
+
+test('a tab closed mid-recording leaves an interrupted trial missing at most 1 s', async () => {
+  const page = await app.context.newPage();
+  await page.goto(app.server.url);
+  await createPatient(page, 'CP-CRASH');
+  await page.getByTestId('nav-live').click();
+  await page.getByTestId('demo').click();
+  await page.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 10000 });
+  const counters = await recordFor(page, 6000);
+  await page.close(); // no stop: the tab is gone
+  const received = Number(counters.samples);
+
+  const reopened = await app.context.newPage();
+  await reopened.goto(app.server.url);
+  await openTrials(reopened, 'CP-CRASH');
+  const row = reopened.locator('[data-testid^="trial-"][data-status="interrupted"]').first();
+  await row.waitFor({ timeout: 10000 });
+  const stored = Number(await row.getAttribute('data-samples'));
+  assert.ok(stored >= received - 200, `at most 1 s (200 rows) missing: ${stored} stored of ${received} seen`);
+  await row.getByTestId('trial-close').click();
+  await reopened.locator('[data-testid^="trial-"]').filter({ hasText: 'complete (was interrupted)' }).first().waitFor({ timeout: 10000 });
+  await reopened.close();
+});
+
+test('imports: a malformed file is refused with its name and line, a thesis file is taken', async () => {
+  const page = await app.context.newPage();
+  await page.goto(app.server.url);
+  await createPatient(page, 'CP-IMPORT');
+  await openTrials(page, 'CP-IMPORT');
+  const before = await page.locator('[data-testid^="trial-"]').count();
+  const bad = 'host_ms,sensor,timestamp,ax,ay,az,gx,gy,gz,mx,my,mz\n1,11,0,1,2,3,4,5,6,7,8,9\n2,11,10,1,2\n3,11,x,1,2,3,4,5,6,7,8,9\n';
+  await page.getByTestId('import-file').setInputFiles({ name: 'broken.csv', mimeType: 'text/csv', buffer: Buffer.from(bad) });
+  const message = page.getByTestId('trials-message');
+  await message.filter({ hasText: 'broken.csv' }).waitFor();
+  assert.match(await message.textContent(), /Not imported: broken\.csv, line 3: /);
+  assert.equal(await page.locator('[data-testid^="trial-"]').count(), before, 'nothing was stored');
+
+  const thesis = readFileSync(join(work, 'fixed-angle-30.rec.csv'), 'utf8')
+    .split('\n').filter((l) => /^[\d.]+,\d\d,/.test(l)).slice(0, 2000).map((l) => l.slice(l.indexOf(',') + 1)).join('\r\n');
+  await page.getByTestId('import-file').setInputFiles({ name: 'thesis.txt', mimeType: 'text/plain', buffer: Buffer.from(thesis) });
+  await message.filter({ hasText: 'imported as trial' }).waitFor();
+  const row = page.locator('[data-testid^="trial-"][data-status="imported"]').first();
+  await row.waitFor();
+  assert.equal(Number(await row.getAttribute('data-samples')), 2000);
+  await page.close();
+});
+
+test('a patient named like markup is shown as text', async () => {
+  const page = await app.context.newPage();
+  let dialogs = 0;
+  page.on('dialog', (d) => { dialogs += 1; d.dismiss(); });
+  await page.goto(app.server.url);
+  const hostile = '<img src=x onerror=alert(1)>';
+  await createPatient(page, hostile);
+  const shown = page.getByTestId('patient-code-text').filter({ hasText: hostile });
+  assert.equal(await shown.textContent(), hostile);
+  assert.equal(await page.locator('[data-testid="patient-list"] img').count(), 0, 'no element was made from it');
+  await page.waitForTimeout(500);
+  assert.equal(dialogs, 0, 'no script ran');
+  await page.close();
+});
