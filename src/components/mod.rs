@@ -7,6 +7,7 @@ pub mod patient_form;
 pub mod recording_bar;
 pub mod sensor_panel;
 pub mod trial_list;
+pub mod trial_types;
 
 pub use about::AboutPanel;
 pub use angle_plot::AnglePlot;
@@ -15,3 +16,4 @@ pub use patient_form::PatientForm;
 pub use recording_bar::RecordingBar;
 pub use sensor_panel::SensorPanel;
 pub use trial_list::TrialList;
+pub use trial_types::TrialTypesEditor;

@@ -55,7 +55,13 @@ pub fn RecordingBar() -> impl IntoView {
         } else {
             chosen
         };
-        let roles = live.snapshot.with_untracked(|s| s.roles);
+        // The trial type's default roles when both its sensors are streaming, else the live pair.
+        let roles = live.snapshot.with_untracked(|s| {
+            study
+                .trial_type_roles(&trial_type)
+                .filter(|r| s.sensor(r.hand).is_some() && s.sensor(r.forearm).is_some())
+                .or(s.roles)
+        });
         set_markers.set(0);
         rec.record(
             TrialRequest {

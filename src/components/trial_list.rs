@@ -22,6 +22,7 @@ pub fn TrialList(disclosure: ReadSignal<Disclosure>) -> impl IntoView {
                     <th scope="col">"Duration"</th>
                     <th scope="col">"Samples"</th>
                     <th scope="col">"Loss"</th>
+                    <th scope="col">"Markers"</th>
                     <th scope="col">"Range of motion"</th>
                     <th scope="col">"Status"</th>
                     <th scope="col">"Actions"</th>
@@ -75,6 +76,7 @@ fn TrialRow(trial: Trial, disclosure: ReadSignal<Disclosure>) -> impl IntoView {
             <td>{format!("{:.1} s", trial.duration_s)}</td>
             <td data-testid="trial-samples">{trial.samples}</td>
             <td>{format!("{:.2} %", trial.loss_percent())}</td>
+            <td data-testid="trial-markers">{trial.markers.len()}</td>
             <td>{rom}</td>
             <td data-testid="trial-status">{status}<br /><span class="muted">{gaps}</span></td>
             <td class="actions">

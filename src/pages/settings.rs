@@ -1,5 +1,7 @@
-//! The Settings page: the serial baud rate (the thesis's dongle: 115200).
+//! The Settings page: the serial baud rate (the thesis's dongle: 115200)
+//! and the study's trial types.
 
+use crate::components::TrialTypesEditor;
 use crate::live::controller::LiveController;
 use leptos::prelude::*;
 
@@ -24,6 +26,7 @@ pub fn SettingsPage() -> impl IntoView {
                     .collect_view()}
             </select>
             <p class="muted">"Applies the next time the receiver is connected."</p>
+            <TrialTypesEditor />
         </section>
     }
 }

@@ -89,6 +89,21 @@ impl StudyState {
         })
     }
 
+    /// The default roles of a trial type, when it names both sensors.
+    pub fn trial_type_roles(&self, name: &str) -> Option<jointlab_fusion::Roles> {
+        let id = |t: &Option<String>| {
+            t.as_deref()
+                .and_then(|t| jointlab_protocol::SensorId::parse(t.as_bytes()))
+        };
+        self.studies.with_untracked(|s| {
+            let t = s.first()?.trial_types.iter().find(|t| t.name == name)?;
+            Some(jointlab_fusion::Roles {
+                hand: id(&t.hand)?,
+                forearm: id(&t.forearm)?,
+            })
+        })
+    }
+
     /// Re-reads studies, patients, the selected patient's trials and the quota.
     pub async fn reload(&self) {
         let Some(store) = self.store() else { return };

@@ -66,6 +66,7 @@ test('record 10 s of demo, reload, and the trial is there with the same sample c
   assert.ok(samples > 10 * 200 * 0.9, `about 10 s of two sensors at 100 Hz: ${samples}`);
   assert.match(await row.textContent(), /Shaking task/);
   assert.match(await row.textContent(), /flexion/, 'the range of motion is worked out at stop');
+  assert.equal(await row.getByTestId('trial-markers').textContent(), '2', 'a button and a key press');
   await screenshot(page, 'trials-list');
 
   await page.reload();
@@ -172,5 +173,30 @@ test('a patient named like markup is shown as text', async () => {
   assert.equal(await page.locator('[data-testid="patient-list"] img').count(), 0, 'no element was made from it');
   await page.waitForTimeout(500);
   assert.equal(dialogs, 0, 'no script ran');
+  await page.close();
+});
+
+test("trial types are the user's: added, saved, offered when recording; duplicates refused", async () => {
+  const page = await app.context.newPage();
+  await page.goto(app.server.url);
+  await page.getByTestId('nav-settings').click();
+  const names = page.getByTestId('trial-type-name');
+  await names.first().waitFor();
+  const count = await names.count();
+  assert.ok(count >= 10, `at least ten types: ${count}`);
+  await page.getByTestId('trial-type-add').click();
+  await names.nth(count).fill('Pouring water');
+  await names.nth(count).press('Tab');
+  await page.getByTestId('trial-types-save').click();
+  await page.getByTestId('nav-live').click();
+  await page.getByTestId('record-type').locator('option', { hasText: 'Pouring water' }).waitFor({ state: 'attached' });
+  await page.reload();
+  await page.getByTestId('nav-settings').click();
+  await names.nth(count).waitFor();
+  assert.equal(await names.nth(count).inputValue(), 'Pouring water', 'kept after a reload');
+  await names.nth(1).fill(await names.nth(0).inputValue());
+  await names.nth(1).press('Tab');
+  await page.getByTestId('trial-types-save').click();
+  await page.getByTestId('trial-types-error').filter({ hasText: 'listed twice' }).waitFor();
   await page.close();
 });
