@@ -19,6 +19,18 @@ for method in thesis best; do
 done
 rm -rf "$work"
 
+echo "== jointlab summary: a folder of 100 simulated 2-minute trials (trials per second)"
+work=$(mktemp -d)
+for seed in $(seq 1 25); do
+  for scenario in free-wrist butterfly-slow pan-tilt-250ms fixed-angle-60; do
+    target/release/jointlab simulate --scenario "$scenario" --seed "$seed" -o "$work/$seed" 2>/dev/null
+  done
+done
+for jobs in 1 2; do
+  target/release/jointlab summary "$work" --jobs "$jobs" -o "$work/summary-$jobs.out"
+done
+rm -rf "$work"
+
 echo "== criterion: decode throughput, fusion core"
 cargo bench -p jointlab-protocol --bench decode -- --warm-up-time 1 --measurement-time 5
 cargo bench -p jointlab-fusion --bench thesis -- --warm-up-time 1 --measurement-time 5

@@ -7,6 +7,7 @@ mod bench;
 mod input;
 mod inspect;
 mod simulate;
+mod summary;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -27,6 +28,8 @@ enum Command {
     Inspect(inspect::Args),
     /// Simulated sensors on the thesis's rigs or a moving wrist: a recording and its truth.
     Simulate(simulate::Args),
+    /// Every recording under a folder, on all cores, into one summary CSV.
+    Summary(summary::Args),
     /// Benchmarks (accuracy of every method against a ground truth).
     #[command(subcommand)]
     Bench(bench::Bench),
@@ -39,6 +42,7 @@ fn main() -> ExitCode {
         Command::Inspect(args) => inspect::run(&args),
         Command::Bench(bench) => bench::run(&bench),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Summary(args) => summary::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

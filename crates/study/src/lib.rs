@@ -8,6 +8,7 @@
 //! | --- | --- |
 //! | [`model`] | the records that are stored (patients, studies, trials, chunks) and their validation |
 //! | [`recorder`] | a live trial: raw rows in, one-second chunks and running counts out |
+//! | [`analysis`] | repetitions, time beyond thresholds, quality flags in words, the trial report |
 //! | [`assemble`] | a stored trial back into a [`Recording`](jointlab_protocol::recording::Recording) |
 //! | [`process`] | a trial through a fusion method: its angles and range of motion |
 //! | [`rom`] | the range-of-motion summary of an angle series |
@@ -15,6 +16,7 @@
 //! | [`export`] | the Recording, processed and summary CSVs, the XLSX workbook and the zip bundle |
 #![forbid(unsafe_code)]
 
+pub mod analysis;
 pub mod assemble;
 pub mod export;
 pub mod import;

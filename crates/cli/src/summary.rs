@@ -1,0 +1,192 @@
+//! `jointlab summary DIR [-o OUT.csv] [--method NAME] [--jobs N]`: every
+//! recording under a folder, on all cores, into one summary CSV: per trial
+//! the range of motion, the repetitions, time beyond thresholds, the quality
+//! flags and the method. A file that cannot be read gets a row with its error.
+
+use crate::angles::parse_method;
+use crate::input::read_recording;
+use anyhow::{Context, Result};
+use jointlab_fusion::{Method, Roles, TwoSensorInput};
+use jointlab_study::analysis::report::{ReportParams, TrialReport};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// A folder of Recording CSVs (`.csv`, `.csv.gz`), searched recursively;
+    /// the simulator's `*.truth.csv` files are skipped.
+    dir: PathBuf,
+    /// Output CSV (standard output when absent).
+    #[arg(short = 'o', long = "out")]
+    out: Option<PathBuf>,
+    #[arg(long, default_value = "best", value_parser = parse_method)]
+    method: Method,
+    /// Worker threads (default: every core).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Time beyond this flexion is reported, deg.
+    #[arg(long, default_value_t = 30.0)]
+    flexion_threshold: f64,
+    /// Time beyond this extension is reported, deg.
+    #[arg(long, default_value_t = 30.0)]
+    extension_threshold: f64,
+}
+
+const COLUMNS: [&str; 19] = [
+    "file",
+    "method",
+    "duration_s",
+    "hand",
+    "forearm",
+    "samples",
+    "loss_percent",
+    "max_flexion_deg",
+    "max_extension_deg",
+    "range_deg",
+    "repetitions",
+    "rep_peak_mean_deg",
+    "rep_peak_sd_deg",
+    "flexed_s",
+    "extended_s",
+    "flags",
+    "flag_details",
+    "error",
+    "seconds",
+];
+
+/// The recordings under `dir`, sorted (so the output order is stable).
+fn recordings(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut found = Vec::new();
+    let mut pending = vec![dir.to_path_buf()];
+    while let Some(folder) = pending.pop() {
+        let entries = std::fs::read_dir(&folder)
+            .with_context(|| format!("{}: cannot list", folder.display()))?;
+        for entry in entries {
+            let path = entry
+                .with_context(|| format!("{}: cannot list", folder.display()))?
+                .path();
+            let name = path
+                .file_name()
+                .and_then(|n| n.to_str())
+                .unwrap_or_default();
+            if path.is_dir() {
+                pending.push(path);
+            } else if (name.ends_with(".csv") || name.ends_with(".csv.gz"))
+                && !name.contains(".truth.csv")
+            {
+                found.push(path);
+            }
+        }
+    }
+    found.sort();
+    Ok(found)
+}
+
+/// One file's row.
+fn summarise(path: &Path, root: &Path, method: Method, params: &ReportParams) -> Vec<String> {
+    let started = Instant::now();
+    let name = path
+        .strip_prefix(root)
+        .unwrap_or(path)
+        .display()
+        .to_string();
+    let mut row = vec![String::new(); COLUMNS.len()];
+    row[0] = name;
+    row[1] = method.name().into();
+    let result = (|| -> Result<()> {
+        let recording = read_recording(path)?;
+        let roles = Roles::resolve(&recording, None, None).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let input = TwoSensorInput::from_recording(&recording, roles);
+        let series = method.run(&input);
+        let report = TrialReport::new(None, &input, &series, method, params);
+        let stats = jointlab_protocol::summary::sensor_stats(&recording);
+        let (packets, lost) = stats
+            .iter()
+            .fold((0, 0), |(p, l), (_, s)| (p + s.packets, l + s.lost));
+        let f2 = |v: f64| format!("{v:.2}");
+        row[2] = f2(report.duration_s);
+        row[3] = roles.hand.to_string();
+        row[4] = roles.forearm.to_string();
+        row[5] = packets.to_string();
+        row[6] = f2(if packets + lost == 0 {
+            0.0
+        } else {
+            100.0 * lost as f64 / (packets + lost) as f64
+        });
+        if let Some(rom) = &report.rom {
+            row[7] = f2(rom.max_flexion_deg);
+            row[8] = f2(rom.max_extension_deg);
+            row[9] = f2(rom.range_deg);
+        }
+        row[10] = report.repetitions.len().to_string();
+        if let Some(p) = report.peaks {
+            row[11] = f2(p.mean);
+            row[12] = f2(p.sd);
+        }
+        row[13] = f2(report.time_beyond.flexed_s);
+        row[14] = f2(report.time_beyond.extended_s);
+        let mut kinds: Vec<&str> = report.flags.iter().map(|f| f.kind.label()).collect();
+        kinds.dedup();
+        row[15] = kinds.join(" ");
+        row[16] = report
+            .flags
+            .iter()
+            .map(|f| f.text.as_str())
+            .collect::<Vec<_>>()
+            .join(" | ");
+        Ok(())
+    })();
+    if let Err(e) = result {
+        row[17] = format!("{e:#}");
+    }
+    row[18] = format!("{:.3}", started.elapsed().as_secs_f64());
+    row
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let files = recordings(&args.dir)?;
+    let params = ReportParams {
+        flexion_threshold_deg: args.flexion_threshold,
+        extension_threshold_deg: args.extension_threshold,
+        ..ReportParams::default()
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .context("cannot start the worker threads")?;
+    let started = Instant::now();
+    let rows: Vec<Vec<String>> = pool.install(|| {
+        files
+            .par_iter()
+            .map(|path| summarise(path, &args.dir, args.method, &params))
+            .collect()
+    });
+    let elapsed = started.elapsed().as_secs_f64();
+    let out: Box<dyn std::io::Write> = match &args.out {
+        Some(path) => Box::new(
+            std::fs::File::create(path)
+                .with_context(|| format!("{}: cannot create", path.display()))?,
+        ),
+        None => Box::new(std::io::stdout().lock()),
+    };
+    let mut writer = csv::Writer::from_writer(out);
+    writer.write_record(COLUMNS)?;
+    for row in &rows {
+        writer.write_record(row)?;
+    }
+    writer.flush()?;
+    let failed = rows.iter().filter(|r| !r[17].is_empty()).count();
+    eprintln!(
+        "jointlab: {} recordings in {elapsed:.2} s ({:.1} trials/s on {} threads){}",
+        rows.len(),
+        rows.len() as f64 / elapsed.max(1e-9),
+        pool.current_num_threads(),
+        if failed > 0 {
+            format!("; {failed} could not be read (see the error column)")
+        } else {
+            String::new()
+        }
+    );
+    Ok(())
+}

@@ -1,0 +1,78 @@
+//! `jointlab summary DIR`, run as the real binary on a folder of simulated
+//! recordings (known repetitions) and one file that is not a recording.
+
+use std::process::Command;
+
+fn jointlab(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_jointlab"))
+        .args(args)
+        .output()
+        .expect("the jointlab binary runs")
+}
+
+#[test]
+fn one_row_per_recording_with_repetitions_and_errors() {
+    let dir = std::env::temp_dir().join(format!("jointlab-summary-{}", std::process::id()));
+    let sub = dir.join("session-2");
+    std::fs::create_dir_all(&sub).unwrap();
+    for (folder, seed) in [(&dir, "1"), (&sub, "2")] {
+        let out = jointlab(&[
+            "simulate",
+            "--scenario",
+            "butterfly-slow",
+            "--seed",
+            seed,
+            "-o",
+            folder.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    std::fs::write(dir.join("notes.csv"), "patient,comment\nCP-01,tired\n").unwrap();
+    let csv_path = dir.join("summary.out");
+    let out = jointlab(&[
+        "summary",
+        dir.to_str().unwrap(),
+        "-o",
+        csv_path.to_str().unwrap(),
+        "--jobs",
+        "2",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("trials/s"));
+    let text = std::fs::read_to_string(&csv_path).unwrap();
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let headers = reader.headers().unwrap().clone();
+    let col = |name: &str| headers.iter().position(|h| h == name).unwrap();
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    let files: Vec<&str> = rows.iter().map(|r| &r[col("file")]).collect();
+    assert_eq!(
+        files,
+        [
+            "butterfly-slow.rec.csv",
+            "notes.csv",
+            "session-2/butterfly-slow.rec.csv"
+        ],
+        "truth files skipped, sorted"
+    );
+    for r in [&rows[0], &rows[2]] {
+        assert_eq!(&r[col("repetitions")], "8", "the rig sweeps eight times");
+        let range: f64 = r[col("range_deg")].parse().unwrap();
+        assert!((range - 240.0).abs() < 5.0, "range {range}");
+        assert_eq!(&r[col("method")], "best");
+        assert!(r[col("error")].is_empty());
+    }
+    assert!(
+        rows[1][col("error")].contains("notes.csv: line 1: no well-formed data row"),
+        "{:?}",
+        &rows[1]
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

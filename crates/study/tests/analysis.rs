@@ -1,0 +1,123 @@
+//! Repetitions, range of motion and quality flags on simulated trials with
+//! known truth.
+
+use jointlab_fusion::{AngleSample, AngleSeries, Method, Roles, TwoSensorInput};
+use jointlab_sim::{Scenario, Simulator};
+use jointlab_study::analysis::report::{ReportParams, TrialReport};
+use jointlab_study::analysis::{repetitions, FlagKind};
+use jointlab_study::model::RangeOfMotion;
+
+struct Case {
+    input: TwoSensorInput,
+    truth: AngleSeries,
+}
+
+fn case(name: &str, seed: u64) -> Case {
+    let out = Simulator::new(Scenario::by_name(name).unwrap(), seed).run_to_end();
+    let roles = Roles::resolve(&out.recording, None, None).unwrap();
+    let truth = AngleSeries {
+        samples: out
+            .truth
+            .iter()
+            .map(|t| AngleSample {
+                time_s: t.time_s,
+                flexion_deg: t.flexion_deg,
+                deviation_deg: t.deviation_deg,
+            })
+            .collect(),
+    };
+    Case {
+        input: TwoSensorInput::from_recording(&out.recording, roles),
+        truth,
+    }
+}
+
+#[test]
+fn repetitions_and_range_match_the_truth() {
+    // The rigs: the best method is within a few degrees there (README). Free
+    // wrist motion waits for fusion (2): the thesis method misreads its ROM.
+    for name in ["butterfly-slow", "pan-tilt-250ms"] {
+        let c = case(name, 1);
+        let series = Method::Best.run(&c.input);
+        let params = ReportParams::default();
+        let report = TrialReport::new(None, &c.input, &series, Method::Best, &params);
+        let truth_reps = repetitions::detect(&c.truth, &params.repetitions);
+        let truth_rom = RangeOfMotion::of(&c.truth, "truth").unwrap();
+        let rom = report.rom.clone().unwrap();
+        let tolerance = 5.0;
+        assert!(
+            (rom.max_flexion_deg - truth_rom.max_flexion_deg).abs() < tolerance,
+            "{name}: {rom:?} vs {truth_rom:?}"
+        );
+        assert!(
+            (rom.range_deg - truth_rom.range_deg).abs() < tolerance,
+            "{name}: {rom:?} vs {truth_rom:?}"
+        );
+        println!(
+            "{name}: {} repetitions, ROM {:.1} (truth {:.1})",
+            truth_reps.len(),
+            rom.range_deg,
+            truth_rom.range_deg
+        );
+        assert!(
+            truth_reps.len() >= 3,
+            "{name}: the scenario repeats: {}",
+            truth_reps.len()
+        );
+        assert_eq!(
+            report.repetitions.len(),
+            truth_reps.len(),
+            "{name}: repetitions found"
+        );
+        for (found, truth) in report.repetitions.iter().zip(&truth_reps) {
+            // Plateaus make the peak's instant loose; the swing must contain it.
+            assert!(
+                (found.start_s..=found.end_s).contains(&truth.peak_s),
+                "{name}: {found:?} vs {truth:?}"
+            );
+            assert!(
+                (found.peak_deg - truth.peak_deg).abs() < 5.0,
+                "{name}: {found:?} vs {truth:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn fast_shaking_is_flagged_as_saturation_and_a_clean_rig_is_not() {
+    let c = case("free-wrist", 1);
+    let series = Method::Best.run(&c.input);
+    let report = TrialReport::new(
+        None,
+        &c.input,
+        &series,
+        Method::Best,
+        &ReportParams::default(),
+    );
+    let saturations: Vec<_> = report
+        .flags
+        .iter()
+        .filter(|f| f.kind == FlagKind::Saturation)
+        .collect();
+    // The scenario shakes the hand hard from about 66 s: one episode, in words.
+    assert_eq!(saturations.len(), 1, "{:#?}", report.flags);
+    assert!(
+        saturations[0].text.contains("from 1:0"),
+        "{}",
+        saturations[0].text
+    );
+    let clean = case("fixed-angle-30", 1);
+    let series = Method::Best.run(&clean.input);
+    let report = TrialReport::new(
+        None,
+        &clean.input,
+        &series,
+        Method::Best,
+        &ReportParams::default(),
+    );
+    assert!(
+        !report.flags.iter().any(|f| f.kind == FlagKind::Saturation),
+        "{:?}",
+        report.flags
+    );
+}
