@@ -26,8 +26,9 @@ cargo fmt --manifest-path firmware/Cargo.toml --all -- --check
 cargo clippy --manifest-path firmware/Cargo.toml --all-targets --locked -- -D warnings
 cargo test --manifest-path firmware/Cargo.toml --locked
 
-step "the protocol crate builds without std (as the firmware uses it)"
+step "the protocol and fusion crates build without std"
 cargo build -p jointlab-protocol --no-default-features --target wasm32-unknown-unknown --locked --quiet
+cargo build -p jointlab-fusion --locked --quiet
 
 step "browser unit tests (wasm-bindgen-test in headless Chromium)"
 cargo test -p jointlab-app --target wasm32-unknown-unknown --locked

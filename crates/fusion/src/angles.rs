@@ -48,7 +48,9 @@ impl Unwrapper {
 
 /// Wraps into [-180, 180).
 pub fn wrap_180(deg: f64) -> f64 {
-    (deg + 180.0).rem_euclid(360.0) - 180.0
+    // `rem_euclid` without std.
+    let r = libm::fmod(deg + 180.0, 360.0);
+    (if r < 0.0 { r + 360.0 } else { r }) - 180.0
 }
 
 #[cfg(test)]

@@ -12,6 +12,7 @@
 //! | [`orientation`] | a per-sensor 6-axis orientation estimator (gyro, earth-frame accelerometer, rest and bias) |
 //! | [`constrained`] | two orientations and the wrist's 2-DoF constraint (`--method constrained`) |
 //! | [`angles`] | the contract's flexion/deviation decomposition and unwrapping |
+//! | [`calibration`] | the guided calibrations: six-face (per sensor), table and zero offsets (per pair) |
 //! | [`method`] | the method names the command line and the app offer |
 //! | [`evaluate`] | scoring against a ground truth (the accuracy benchmark) |
 #![no_std]
@@ -19,6 +20,7 @@
 extern crate alloc;
 
 pub mod angles;
+pub mod calibration;
 pub mod constrained;
 pub mod evaluate;
 pub mod input;

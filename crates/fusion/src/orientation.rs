@@ -195,7 +195,7 @@ impl OrientationEstimator {
         if measured_up != DVec3::ZERO {
             // Rotate the estimate so that the measured up moves towards earth z.
             let axis = measured_up.cross(DVec3::Z);
-            let error = axis.length().clamp(-1.0, 1.0).asin();
+            let error = libm::asin(axis.length().clamp(-1.0, 1.0));
             if error > 1e-12 {
                 let axis = axis / axis.length();
                 let correction = DQuat::from_axis_angle(axis, error * smoothing(dt, tau));
