@@ -2,7 +2,7 @@
 
 use crate::input::read_recording;
 use anyhow::{Context, Result};
-use jointlab_fusion::{AngleSeries, Method, Roles, TwoSensorInput};
+use jointlab_fusion::{AngleSeries, Method, Roles};
 use jointlab_protocol::SensorId;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
@@ -41,8 +41,10 @@ pub fn run(args: &Args) -> Result<()> {
     let recording = read_recording(&args.recording)?;
     let roles = Roles::resolve(&recording, args.hand, args.forearm)
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.recording.display()))?;
-    let input = TwoSensorInput::from_recording(&recording, roles);
-    let series = args.method.run(&input);
+    // Calibrations recorded in the file's metadata apply (contracts' keys in the README).
+    let (input, calibration) = jointlab_study::process::calibrated_input(&recording, roles)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", args.recording.display()))?;
+    let series = args.method.run_calibrated(&input, &calibration);
     match &args.out {
         Some(path) => {
             let file = std::fs::File::create(path)

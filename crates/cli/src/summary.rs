@@ -6,7 +6,7 @@
 use crate::angles::parse_method;
 use crate::input::read_recording;
 use anyhow::{Context, Result};
-use jointlab_fusion::{Method, Roles, TwoSensorInput};
+use jointlab_fusion::{Method, Roles};
 use jointlab_study::analysis::report::{ReportParams, TrialReport};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -97,8 +97,9 @@ fn summarise(path: &Path, root: &Path, method: Method, params: &ReportParams) ->
     let result = (|| -> Result<()> {
         let recording = read_recording(path)?;
         let roles = Roles::resolve(&recording, None, None).map_err(|e| anyhow::anyhow!("{e}"))?;
-        let input = TwoSensorInput::from_recording(&recording, roles);
-        let series = method.run(&input);
+        let (input, calibration) = jointlab_study::process::calibrated_input(&recording, roles)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        let series = method.run_calibrated(&input, &calibration);
         let report = TrialReport::new(None, &input, &series, method, params);
         let stats = jointlab_protocol::summary::sensor_stats(&recording);
         let (packets, lost) = stats
