@@ -3,7 +3,8 @@
 use crate::components::{AboutPanel, NavBar, Page};
 use crate::live::controller::LiveController;
 use crate::pages::{
-    live::LivePage, patients::PatientsPage, settings::SettingsPage, trials::TrialsPage,
+    calibrate::CalibratePage, live::LivePage, patients::PatientsPage, settings::SettingsPage,
+    trials::TrialsPage,
 };
 use crate::study::{RecordingController, StudyState};
 use leptos::prelude::*;
@@ -30,6 +31,7 @@ pub fn App() -> impl IntoView {
                 Page::Patients => view! { <PatientsPage /> }.into_any(),
                 Page::Live => view! { <LivePage /> }.into_any(),
                 Page::Trials => view! { <TrialsPage /> }.into_any(),
+                Page::Calibrate => view! { <CalibratePage /> }.into_any(),
                 Page::Settings => view! { <SettingsPage /> }.into_any(),
                 Page::About => view! { <AboutPanel /> }.into_any(),
             }}

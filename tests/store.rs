@@ -3,7 +3,7 @@
 #![cfg(target_arch = "wasm32")]
 
 use jointlab::store::{Store, SCHEMA_VERSION};
-use jointlab_study::{Chunk, Patient, Trial, TrialStatus};
+use jointlab_study::{CalibrationKind, CalibrationRecord, Chunk, Patient, Trial, TrialStatus};
 use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
@@ -114,7 +114,7 @@ async fn an_import_stores_the_trial_and_every_chunk() {
 }
 
 #[wasm_bindgen_test]
-async fn schema_1_is_migrated_not_wiped() {
+async fn older_schemas_are_migrated_not_wiped() {
     let v1 = fresh("t-migrate", 1).await;
     // A schema-1 patient has no study.
     let id = v1
@@ -137,6 +137,29 @@ async fn schema_1_is_migrated_not_wiped() {
     assert_eq!(patients[0].code, "CP-OLD");
     assert_eq!(patients[0].study_id, studies[0].id, "old patients join it");
     assert_eq!(v2.chunks(trial_id).await.unwrap(), vec![chunk(trial_id, 0)]);
+    // Schema 3 added calibrations.
+    assert!(v2.calibrations().await.unwrap().is_empty());
+    let record = CalibrationRecord {
+        key: "table:11-12".into(),
+        kind: CalibrationKind::Table,
+        sensor: "11".into(),
+        forearm: Some("12".into()),
+        offset_deg: Some(-1.25),
+        sensor_calibration: None,
+        measured_epoch_ms: 1.0,
+    };
+    v2.save_calibration(&record).await.unwrap();
+    v2.save_calibration(&CalibrationRecord {
+        offset_deg: Some(0.5),
+        ..record.clone()
+    })
+    .await
+    .unwrap();
+    assert_eq!(
+        v2.calibrations().await.unwrap()[0].offset_deg,
+        Some(0.5),
+        "one per key, the latest"
+    );
     v2.close();
     // Opening again changes nothing (the record step is idempotent).
     let again = Store::open_at("t-migrate", SCHEMA_VERSION).await.unwrap();

@@ -8,16 +8,18 @@ pub enum Page {
     Patients,
     Live,
     Trials,
+    Calibrate,
     Settings,
     About,
 }
 
 impl Page {
     /// Every page, in the order the bar shows them.
-    pub const ALL: [Page; 5] = [
+    pub const ALL: [Page; 6] = [
         Page::Patients,
         Page::Live,
         Page::Trials,
+        Page::Calibrate,
         Page::Settings,
         Page::About,
     ];
@@ -28,6 +30,7 @@ impl Page {
             Page::Patients => "Patients",
             Page::Live => "Live",
             Page::Trials => "Trials",
+            Page::Calibrate => "Calibrate",
             Page::Settings => "Settings",
             Page::About => "About",
         }
@@ -39,6 +42,7 @@ impl Page {
             Page::Patients => "patients",
             Page::Live => "live",
             Page::Trials => "trials",
+            Page::Calibrate => "calibrate",
             Page::Settings => "settings",
             Page::About => "about",
         }

@@ -80,6 +80,13 @@ fn TrialRow(trial: Trial, disclosure: ReadSignal<Disclosure>) -> impl IntoView {
             <td>{rom}</td>
             <td data-testid="trial-status">{status}<br /><span class="muted">{gaps}</span></td>
             <td class="actions">
+                <button type="button" data-testid="trial-open" on:click={ let t = trial.clone(); move |_| study.open_trial.set(Some(t.clone())) }>"Open"</button>
+                <label class="inline">
+                    <input type="checkbox" data-testid="trial-compare" aria-label=format!("Compare trial {id}")
+                        prop:checked=move || study.compare.with(|c| c.contains(&id))
+                        on:change=move |e| { let on = event_target_checked(&e); study.compare.update(|c| { c.retain(|&x| x != id); if on { c.push(id) } }) } />
+                    "compare"
+                </label>
                 <button type="button" data-testid="export-csv" on:click=move |_| study.export_recording(t1.clone(), disclosure.get_untracked())>"Raw CSV"</button>
                 <button type="button" data-testid="export-processed" on:click=move |_| study.export_processed(t2.clone(), disclosure.get_untracked())>"Angles CSV"</button>
                 <Show when=move || interrupted>

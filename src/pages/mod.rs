@@ -1,5 +1,6 @@
 //! One module per navigation target.
 
+pub mod calibrate;
 pub mod live;
 pub mod patients;
 pub mod settings;

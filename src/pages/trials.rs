@@ -1,7 +1,7 @@
 //! The Trials page: a patient's trials, their exports (one by one, or all
 //! as a summary CSV, a workbook or a zip), imports, and the storage used.
 
-use crate::components::TrialList;
+use crate::components::{TrialCompare, TrialList, TrialView};
 use crate::study::StudyState;
 use jointlab_study::assemble::Disclosure;
 use leptos::prelude::*;
@@ -61,6 +61,17 @@ pub fn TrialsPage() -> impl IntoView {
                         <input type="file" accept=".csv,.txt,text/csv,text/plain" multiple data-testid="import-file" on:change=on_files />
                     </label>
                 </div>
+                {move || study.open_trial.get().map(|t| view! {
+                    <div class="toolbar no-print"><button type="button" data-testid="trial-view-close" on:click=move |_| study.open_trial.set(None)>"Close the trial view"</button></div>
+                    <TrialView trial=t />
+                })}
+                {move || {
+                    let ids = study.compare.get();
+                    (ids.len() >= 2).then(|| {
+                        let trials: Vec<_> = study.trials.get_untracked().into_iter().filter(|t| t.id.is_some_and(|id| ids.contains(&id))).collect();
+                        view! { <TrialCompare trials /> }
+                    })
+                }}
                 <TrialList disclosure />
             </Show>
             <p class="message" role="status" data-testid="trials-message">{move || study.message.get().unwrap_or_default()}</p>

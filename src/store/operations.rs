@@ -2,12 +2,12 @@
 //! trial's counts are written together, an import stores a whole trial or
 //! nothing, a delete takes the trial's chunks with it.
 
-use super::schema::{self, CHUNKS, PATIENTS, STUDIES, TRIALS, TRIALS_BY_PATIENT};
+use super::schema::{self, CALIBRATIONS, CHUNKS, PATIENTS, STUDIES, TRIALS, TRIALS_BY_PATIENT};
 use indexed_db_futures::database::Database;
 use indexed_db_futures::prelude::*;
 use indexed_db_futures::transaction::TransactionMode;
 use indexed_db_futures::KeyRange;
-use jointlab_study::{Chunk, Patient, Study, Trial};
+use jointlab_study::{CalibrationRecord, Chunk, Patient, Study, Trial};
 use std::fmt;
 
 /// A storage failure, in words (the browser's own message included).
@@ -324,5 +324,28 @@ impl Store {
         }
         tx.commit().await?;
         Ok(id)
+    }
+
+    /// Every stored calibration.
+    pub async fn calibrations(&self) -> Result<Vec<CalibrationRecord>> {
+        let tx = self.db.transaction(CALIBRATIONS).build()?;
+        let store = tx.object_store(CALIBRATIONS)?;
+        Ok(store
+            .get_all()
+            .serde()?
+            .await?
+            .collect::<std::result::Result<_, _>>()?)
+    }
+
+    /// Stores a calibration, replacing the one with the same key.
+    pub async fn save_calibration(&self, record: &CalibrationRecord) -> Result<()> {
+        let tx = self
+            .db
+            .transaction(CALIBRATIONS)
+            .with_mode(TransactionMode::Readwrite)
+            .build()?;
+        tx.object_store(CALIBRATIONS)?.put(record).serde()?.await?;
+        tx.commit().await?;
+        Ok(())
     }
 }

@@ -13,13 +13,15 @@ use indexed_db_futures::KeyPath;
 /// The database every tab of the app opens.
 pub const DB_NAME: &str = "jointlab";
 /// The newest schema.
-pub const SCHEMA_VERSION: u32 = 2;
+pub const SCHEMA_VERSION: u32 = 3;
 
 pub const PATIENTS: &str = "patients";
 pub const TRIALS: &str = "trials";
 pub const CHUNKS: &str = "chunks";
 /// Added in version 2.
 pub const STUDIES: &str = "studies";
+/// Added in version 3: guided calibrations by key (`six-face:11`, `table:11-12`).
+pub const CALIBRATIONS: &str = "calibrations";
 /// Trials by patient.
 pub const TRIALS_BY_PATIENT: &str = "by_patient";
 
@@ -50,6 +52,11 @@ pub fn upgrade(
         db.create_object_store(STUDIES)
             .with_key_path(KeyPath::One("id"))
             .with_auto_increment(true)
+            .build()?;
+    }
+    if old_version < 3 && new_version >= 3 {
+        db.create_object_store(CALIBRATIONS)
+            .with_key_path(KeyPath::One("key"))
             .build()?;
     }
     Ok(())

@@ -7,9 +7,10 @@ use super::{epoch_ms, StudyState};
 use crate::live::controller::now_ms;
 use crate::store::Store;
 use jointlab_fusion::Roles;
+use jointlab_protocol::recording::Row;
 use jointlab_protocol::Packet;
 use jointlab_study::recorder::{PendingChunk, TrialRecorder};
-use jointlab_study::{assemble, process, Chunk, MarkerKind, Trial, TrialStatus};
+use jointlab_study::{assemble, process, CalibrationRecord, Chunk, MarkerKind, Trial, TrialStatus};
 use leptos::prelude::*;
 
 /// Where the recording stands.
@@ -50,6 +51,8 @@ struct Active {
 #[derive(Clone, Copy)]
 pub struct RecordingController {
     study: StudyState,
+    /// Rows kept for a guided calibration, while one is capturing.
+    capture: StoredValue<Option<Vec<Row>>, LocalStorage>,
     active: StoredValue<Option<Active>, LocalStorage>,
     request: StoredValue<Option<TrialRequest>, LocalStorage>,
     pub state: RwSignal<RecordingState>,
@@ -71,6 +74,7 @@ impl RecordingController {
     pub fn new(study: StudyState) -> Self {
         Self {
             study,
+            capture: StoredValue::new_local(None),
             active: StoredValue::new_local(None),
             request: StoredValue::new_local(None),
             state: RwSignal::new(RecordingState::Idle),
@@ -141,6 +145,15 @@ impl RecordingController {
         };
         let controller = *self;
         leptos::task::spawn_local(async move {
+            // The stored calibrations of this pair travel in the trial's metadata.
+            let mut trial = trial;
+            if let (Some(hand), Some(forearm), Ok(records)) = (
+                trial.hand.clone(),
+                trial.forearm.clone(),
+                store.calibrations().await,
+            ) {
+                trial.metadata = CalibrationRecord::metadata_for(&records, &hand, &forearm);
+            }
             match store.add_trial(&trial).await {
                 Ok(id) => {
                     let mut trial = trial;
@@ -179,8 +192,29 @@ impl RecordingController {
         self.message.set(Some(format!("Not recording: {why}")));
     }
 
-    /// Every packet the live session accepts, while recording.
+    /// Starts keeping every packet for a calibration (forgets an earlier capture).
+    pub fn start_capture(&self) {
+        self.capture.set_value(Some(Vec::new()));
+    }
+
+    /// Stops keeping packets and hands over what was kept.
+    pub fn take_capture(&self) -> Vec<Row> {
+        self.capture
+            .try_update_value(Option::take)
+            .flatten()
+            .unwrap_or_default()
+    }
+
+    /// Every packet the live session accepts, while recording or capturing.
     pub fn on_packet(&self, packet: &Packet, host_ms: f64) {
+        self.capture.update_value(|c| {
+            if let Some(rows) = c {
+                rows.push(Row {
+                    host_ms: Some(host_ms),
+                    packet: *packet,
+                });
+            }
+        });
         self.active.update_value(|a| {
             if let Some(a) = a {
                 a.recorder.push(packet, host_ms);

@@ -5,7 +5,7 @@
 
 use super::{epoch_ms, liveness};
 use crate::store::{self, StorageEstimate, Store, StoreError};
-use jointlab_study::{Patient, Study, Trial, TrialStatus};
+use jointlab_study::{CalibrationRecord, Patient, Study, Trial, TrialStatus};
 use leptos::prelude::*;
 
 /// A trial still marked `recording` whose tab has not written for this
@@ -24,6 +24,12 @@ pub struct StudyState {
     /// A plain-words message about storage, imports and exports.
     pub message: RwSignal<Option<String>>,
     pub storage: RwSignal<Option<StorageEstimate>>,
+    /// The trial open in the trial view.
+    pub open_trial: RwSignal<Option<Trial>>,
+    /// Trials ticked for comparison.
+    pub compare: RwSignal<Vec<u32>>,
+    /// The stored guided calibrations.
+    pub calibrations: RwSignal<Vec<CalibrationRecord>>,
     /// Whether names and dates are shown on screen (never by default).
     pub show_identifying: RwSignal<bool>,
 }
@@ -40,6 +46,9 @@ impl StudyState {
             message: RwSignal::new(None),
             storage: RwSignal::new(None),
             show_identifying: RwSignal::new(false),
+            calibrations: RwSignal::new(Vec::new()),
+            open_trial: RwSignal::new(None),
+            compare: RwSignal::new(Vec::new()),
         };
         leptos::task::spawn_local(async move {
             match Store::open().await {
@@ -109,6 +118,7 @@ impl StudyState {
         let Some(store) = self.store() else { return };
         let result: Result<(), StoreError> = async {
             self.studies.set(store.studies().await?);
+            self.calibrations.set(store.calibrations().await?);
             let mut patients = store.patients().await?;
             patients.sort_by_key(|p| p.code.to_lowercase());
             self.patients.set(patients);
@@ -149,6 +159,8 @@ impl StudyState {
     /// Selects a patient and loads their trials.
     pub fn select(&self, patient_id: Option<u32>) {
         self.selected.set(patient_id);
+        self.open_trial.set(None);
+        self.compare.set(Vec::new());
         let state = *self;
         leptos::task::spawn_local(async move { state.reload_trials().await });
     }

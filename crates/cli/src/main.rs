@@ -4,6 +4,7 @@
 
 mod angles;
 mod bench;
+mod calibrate;
 mod input;
 mod inspect;
 mod simulate;
@@ -28,6 +29,8 @@ enum Command {
     Inspect(inspect::Args),
     /// Simulated sensors on the thesis's rigs or a moving wrist: a recording and its truth.
     Simulate(simulate::Args),
+    /// A guided calibration (table, zero, six-face) from a recording; prints the metadata line that applies it.
+    Calibrate(calibrate::Args),
     /// Every recording under a folder, on all cores, into one summary CSV.
     Summary(summary::Args),
     /// Benchmarks (accuracy of every method against a ground truth).
@@ -43,6 +46,7 @@ fn main() -> ExitCode {
         Command::Bench(bench) => bench::run(&bench),
         Command::Simulate(args) => simulate::run(&args),
         Command::Summary(args) => summary::run(&args),
+        Command::Calibrate(args) => calibrate::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

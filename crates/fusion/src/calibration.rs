@@ -48,13 +48,14 @@ impl SensorCalibration {
     /// Corrects a sensor's samples in place.
     pub fn apply(&self, series: &mut SensorSeries) {
         for a in &mut series.accel_g {
-            for k in 0..3 {
-                a[k] = (a[k] - self.accel_offset_g[k]) / self.accel_scale[k];
+            for ((v, offset), scale) in a.iter_mut().zip(self.accel_offset_g).zip(self.accel_scale)
+            {
+                *v = (*v - offset) / scale;
             }
         }
         for g in &mut series.gyro_dps {
-            for k in 0..3 {
-                g[k] -= self.gyro_bias_dps[k];
+            for (v, bias) in g.iter_mut().zip(self.gyro_bias_dps) {
+                *v -= bias;
             }
         }
     }
@@ -157,7 +158,7 @@ pub fn six_face(series: &SensorSeries) -> Result<SensorCalibration, CalibrationE
     const NAMES: [[&str; 2]; 3] = [["+x", "-x"], ["+y", "-y"], ["+z", "-z"]];
     let mut calibration = SensorCalibration::default();
     let mut missing = Vec::new();
-    for k in 0..3 {
+    for (k, names) in NAMES.iter().enumerate() {
         // The face where axis k reads most positive, and most negative.
         let up = faces
             .iter()
@@ -176,10 +177,10 @@ pub fn six_face(series: &SensorSeries) -> Result<SensorCalibration, CalibrationE
             }
             _ => {
                 if up.is_none() {
-                    missing.push(NAMES[k][0]);
+                    missing.push(names[0]);
                 }
                 if down.is_none() {
-                    missing.push(NAMES[k][1]);
+                    missing.push(names[1]);
                 }
             }
         }

@@ -25,4 +25,7 @@ pub mod process;
 pub mod recorder;
 pub mod rom;
 
-pub use model::{Chunk, Marker, MarkerKind, Patient, Side, Study, Trial, TrialStatus, TrialType};
+pub use model::{
+    CalibrationKind, CalibrationRecord, Chunk, Marker, MarkerKind, Patient, Side, Study, Trial,
+    TrialStatus, TrialType,
+};

@@ -383,6 +383,90 @@ pub struct Chunk {
     pub text: String,
 }
 
+/// Which guided calibration a record holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum CalibrationKind {
+    /// One sensor turned through its six faces: accelerometer offsets and scales, gyroscope bias.
+    SixFace,
+    /// Both sensors flat on a table: the thesis's `E_table`.
+    Table,
+    /// The wrist at the clinician's zero position: `E_placement`.
+    Zero,
+}
+
+impl CalibrationKind {
+    pub fn label(self) -> &'static str {
+        match self {
+            CalibrationKind::SixFace => "six-face",
+            CalibrationKind::Table => "table",
+            CalibrationKind::Zero => "zero position",
+        }
+    }
+}
+
+/// A stored calibration: per sensor (six-face) or per hand-forearm pair
+/// (table, zero). The latest of each key replaces the one before.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CalibrationRecord {
+    /// `six-face:11`, `table:11-12`, `zero:11-12`.
+    pub key: String,
+    pub kind: CalibrationKind,
+    /// The sensor (six-face) or the hand sensor (pair), two digits.
+    pub sensor: String,
+    /// The forearm sensor of a pair.
+    #[serde(default)]
+    pub forearm: Option<String>,
+    /// Table and zero: the offset, deg.
+    #[serde(default)]
+    pub offset_deg: Option<f64>,
+    /// Six-face: the metadata value of [`crate::process::format_sensor`].
+    #[serde(default)]
+    pub sensor_calibration: Option<String>,
+    pub measured_epoch_ms: f64,
+}
+
+impl CalibrationRecord {
+    pub fn key_for(kind: CalibrationKind, sensor: &str, forearm: Option<&str>) -> String {
+        match (kind, forearm) {
+            (CalibrationKind::SixFace, _) | (_, None) => format!("{}:{sensor}", kind.label()),
+            (_, Some(f)) => format!("{}:{sensor}-{f}", kind.label()),
+        }
+    }
+
+    /// The metadata entries that apply `records` to a trial of `hand` and `forearm`.
+    pub fn metadata_for(
+        records: &[CalibrationRecord],
+        hand: &str,
+        forearm: &str,
+    ) -> Vec<(String, String)> {
+        let mut out = Vec::new();
+        for r in records {
+            match r.kind {
+                CalibrationKind::SixFace if r.sensor == hand || r.sensor == forearm => {
+                    if let Some(value) = &r.sensor_calibration {
+                        out.push((format!("calibration_{}", r.sensor), value.clone()));
+                    }
+                }
+                CalibrationKind::Table | CalibrationKind::Zero
+                    if r.sensor == hand && r.forearm.as_deref() == Some(forearm) =>
+                {
+                    let key = if r.kind == CalibrationKind::Table {
+                        "table_offset_deg"
+                    } else {
+                        "zero_offset_deg"
+                    };
+                    if let Some(offset) = r.offset_deg {
+                        out.push((key.into(), format!("{offset:.4}")));
+                    }
+                }
+                _ => {}
+            }
+        }
+        out.sort();
+        out
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -428,6 +512,44 @@ mod tests {
         let mut bad = study;
         bad.trial_types[0].hand = Some("1".into());
         assert!(bad.validate().unwrap_err().contains("two-digit"));
+    }
+
+    #[test]
+    fn calibrations_apply_to_their_own_sensors_and_pair_only() {
+        let six = |sensor: &str| CalibrationRecord {
+            key: CalibrationRecord::key_for(CalibrationKind::SixFace, sensor, None),
+            kind: CalibrationKind::SixFace,
+            sensor: sensor.into(),
+            forearm: None,
+            offset_deg: None,
+            sensor_calibration: Some(format!("cal-{sensor}")),
+            measured_epoch_ms: 0.0,
+        };
+        let table = CalibrationRecord {
+            key: CalibrationRecord::key_for(CalibrationKind::Table, "11", Some("12")),
+            kind: CalibrationKind::Table,
+            sensor: "11".into(),
+            forearm: Some("12".into()),
+            offset_deg: Some(-1.5),
+            sensor_calibration: None,
+            measured_epoch_ms: 0.0,
+        };
+        assert_eq!(table.key, "table:11-12");
+        let records = [six("11"), six("13"), table];
+        let m = CalibrationRecord::metadata_for(&records, "11", "12");
+        assert_eq!(
+            m,
+            [
+                ("calibration_11".to_string(), "cal-11".to_string()),
+                ("table_offset_deg".into(), "-1.5000".into())
+            ]
+        );
+        assert!(
+            CalibrationRecord::metadata_for(&records, "12", "11")
+                .iter()
+                .all(|(k, _)| k != "table_offset_deg"),
+            "the pair is ordered"
+        );
     }
 
     #[test]

@@ -1,0 +1,96 @@
+//! `jointlab calibrate table|zero|six-face RECORDING [--sensor ID] [--table-offset DEG]`:
+//! the app's guided calibrations on a recording file, printed with the
+//! metadata line that applies them to other recordings.
+
+use crate::angles::parse_id;
+use crate::input::read_recording;
+use anyhow::{anyhow, Result};
+use jointlab_fusion::calibration;
+use jointlab_fusion::{Calibration, Method, Roles, TwoSensorInput};
+use jointlab_protocol::SensorId;
+use std::path::PathBuf;
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum Kind {
+    /// Both sensors flat on a table: the thesis's E_table.
+    Table,
+    /// The wrist at a defined zero position (after the table offset).
+    Zero,
+    /// One sensor on each of its six faces: accelerometer offsets and scales, gyroscope bias.
+    SixFace,
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    kind: Kind,
+    /// A Recording CSV of the calibration.
+    recording: PathBuf,
+    /// Six-face: the sensor turned (default: the hand sensor).
+    #[arg(long, value_parser = parse_id)]
+    sensor: Option<SensorId>,
+    /// Zero: the pair's table offset, deg (default: the file's `table_offset_deg`, else 0).
+    #[arg(long)]
+    table_offset: Option<f64>,
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let recording = read_recording(&args.recording)?;
+    let shown = args.recording.display();
+    let pair = || Roles::resolve(&recording, None, None).map_err(|e| anyhow!("{shown}: {e}"));
+    match args.kind {
+        Kind::SixFace => {
+            let sensor = match args.sensor {
+                Some(id) => id,
+                None => pair().map(|r| r.hand).or_else(|_| {
+                    recording
+                        .sensor_ids()
+                        .first()
+                        .copied()
+                        .ok_or_else(|| anyhow!("{shown}: no sensor data"))
+                })?,
+            };
+            let input = TwoSensorInput::from_recording(
+                &recording,
+                Roles {
+                    hand: sensor,
+                    forearm: sensor,
+                },
+            );
+            let c = calibration::six_face(&input.hand).map_err(|e| anyhow!("{shown}: {e}"))?;
+            println!(
+                "sensor {sensor}: accelerometer offsets {:?} g, scales {:?}, gyroscope bias {:?} deg/s",
+                c.accel_offset_g, c.accel_scale, c.gyro_bias_dps
+            );
+            println!(
+                "# {}={}",
+                jointlab_study::process::sensor_key(sensor),
+                jointlab_study::process::format_sensor(&c)
+            );
+        }
+        Kind::Table | Kind::Zero => {
+            let roles = pair()?;
+            let (input, from_file) = jointlab_study::process::calibrated_input(&recording, roles)
+                .map_err(|e| anyhow!("{shown}: {e}"))?;
+            let base = match args.kind {
+                Kind::Zero => Calibration {
+                    table_offset_deg: args.table_offset.unwrap_or(from_file.table_offset_deg),
+                    zero_offset_deg: 0.0,
+                },
+                _ => Calibration::default(),
+            };
+            let offset = calibration::still_offset(&input, Method::Best, &base)
+                .map_err(|e| anyhow!("{shown}: {e}"))?;
+            let key = if matches!(args.kind, Kind::Table) {
+                "table_offset_deg"
+            } else {
+                "zero_offset_deg"
+            };
+            println!(
+                "hand {} / forearm {}: {offset:.4} deg",
+                roles.hand, roles.forearm
+            );
+            println!("# {key}={offset:.4}");
+        }
+    }
+    Ok(())
+}

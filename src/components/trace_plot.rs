@@ -1,0 +1,115 @@
+//! A plot of named traces over a time window, with marker lines: the trial
+//! view, its difference plot and the trial comparison all draw with it.
+
+use leptos::html::Canvas;
+use leptos::prelude::*;
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+
+/// One line: (time s, value) points.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trace {
+    pub label: String,
+    pub colour: (u8, u8, u8),
+    pub points: Vec<(f64, f64)>,
+}
+
+/// What a plot shows.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlotData {
+    pub traces: Vec<Trace>,
+    /// Vertical lines at these times, s.
+    pub markers: Vec<f64>,
+    /// The window, s.
+    pub from_s: f64,
+    pub to_s: f64,
+    pub y_label: String,
+}
+
+/// Points drawn per trace at most (a 900 px plot shows no more).
+const MAX_POINTS: usize = 900;
+
+/// The standard colours, in order (readable on white, and told apart by the legend).
+pub const COLOURS: [(u8, u8, u8); 6] = [
+    (11, 92, 173),
+    (120, 120, 120),
+    (200, 100, 30),
+    (47, 111, 62),
+    (150, 40, 120),
+    (180, 30, 30),
+];
+
+#[component]
+pub fn TracePlot(
+    data: Signal<PlotData>,
+    #[prop(into)] label: String,
+    #[prop(default = 320)] height: u32,
+) -> impl IntoView {
+    let canvas = NodeRef::<Canvas>::new();
+    Effect::new(move |_| {
+        let Some(canvas) = canvas.get() else { return };
+        data.with(|d| draw(&canvas, d));
+    });
+    view! { <canvas node_ref=canvas class="angle-plot" width="900" height=height.to_string() role="img" aria-label=label></canvas> }
+}
+
+fn draw(canvas: &web_sys::HtmlCanvasElement, d: &PlotData) {
+    let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) else {
+        return;
+    };
+    let root = backend.into_drawing_area();
+    let _ = root.fill(&WHITE);
+    let (from, to) = (d.from_s, d.to_s.max(d.from_s + 0.1));
+    let visible = |p: &&(f64, f64)| p.0 >= from && p.0 <= to;
+    let (lo, hi) = d
+        .traces
+        .iter()
+        .flat_map(|t| t.points.iter().filter(visible))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.1), hi.max(p.1))
+        });
+    let (lo, hi) = if lo.is_finite() {
+        (lo, hi.max(lo + 1.0))
+    } else {
+        (-1.0, 1.0)
+    };
+    let pad = (hi - lo) * 0.05;
+    let Ok(mut chart) = ChartBuilder::on(&root)
+        .margin(8)
+        .x_label_area_size(28)
+        .y_label_area_size(48)
+        .build_cartesian_2d(from..to, (lo - pad)..(hi + pad))
+    else {
+        return;
+    };
+    let _ = chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc(d.y_label.as_str())
+        .draw();
+    for &m in d.markers.iter().filter(|&&m| m >= from && m <= to) {
+        let _ = chart.draw_series(LineSeries::new(
+            [(m, lo - pad), (m, hi + pad)],
+            RGBColor(240, 165, 0).stroke_width(1),
+        ));
+    }
+    for t in &d.traces {
+        let points: Vec<(f64, f64)> = t.points.iter().filter(visible).copied().collect();
+        let step = points.len().div_ceil(MAX_POINTS).max(1);
+        let colour = RGBColor(t.colour.0, t.colour.1, t.colour.2);
+        if let Ok(drawn) = chart.draw_series(LineSeries::new(
+            points.into_iter().step_by(step),
+            colour.stroke_width(2),
+        )) {
+            drawn.label(t.label.clone()).legend(move |(x, y)| {
+                PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2))
+            });
+        }
+    }
+    let _ = chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw();
+    let _ = root.present();
+}
