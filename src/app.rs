@@ -1,6 +1,6 @@
 //! The app shell: header, navigation, and the current page.
 
-use crate::components::{AboutPanel, NavBar, Page};
+use crate::components::{AboutPanel, NavBar, Page, UpdateBanner};
 use crate::live::controller::LiveController;
 use crate::pages::{
     calibrate::CalibratePage, live::LivePage, patients::PatientsPage, settings::SettingsPage,
@@ -15,6 +15,7 @@ pub fn App() -> impl IntoView {
     // app, whichever page is shown.
     let study = StudyState::start();
     let recording = RecordingController::new(study);
+    recording.watch_other_tabs();
     provide_context(study);
     provide_context(recording);
     provide_context(LiveController::start(recording));
@@ -26,6 +27,7 @@ pub fn App() -> impl IntoView {
             <h1 data-testid="app-title">"JointLab"</h1>
             <NavBar page set_page />
         </header>
+        <UpdateBanner />
         <main class="app-main">
             {move || match page.get() {
                 Page::Patients => view! { <PatientsPage /> }.into_any(),

@@ -11,6 +11,7 @@ pub mod trial_compare;
 pub mod trial_list;
 pub mod trial_types;
 pub mod trial_view;
+pub mod update_banner;
 
 pub use about::AboutPanel;
 pub use angle_plot::AnglePlot;
@@ -22,3 +23,4 @@ pub use trial_compare::TrialCompare;
 pub use trial_list::TrialList;
 pub use trial_types::TrialTypesEditor;
 pub use trial_view::TrialView;
+pub use update_banner::UpdateBanner;

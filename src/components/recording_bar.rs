@@ -30,7 +30,14 @@ pub fn RecordingBar() -> impl IntoView {
     let recording = move || matches!(rec.state.get(), RecordingState::Recording { .. });
     let (markers, set_markers) = signal(0usize);
 
+    let elsewhere = rec.recording_elsewhere;
     let start = move |_| {
+        if let Some(id) = elsewhere.get_untracked() {
+            rec.message.set(Some(format!(
+                "Trial {id} is being recorded in another tab or window: stop it there first."
+            )));
+            return;
+        }
         let Some(patient_id) = study.selected.get_untracked() else {
             rec.message.set(Some(
                 "Choose a patient first (or create one on the Patients page).".into(),
@@ -100,6 +107,11 @@ pub fn RecordingBar() -> impl IntoView {
     view! {
         <section class="recording-bar" aria-label="Recording">
             <h3>"Record a trial"</h3>
+            <Show when=move || elsewhere.get().is_some()>
+                <p class="warning" role="alert" data-testid="recording-elsewhere">
+                    {move || format!("Trial {} is being recorded in another tab or window of JointLab. Recording is possible in one place at a time.", elsewhere.get().unwrap_or(0))}
+                </p>
+            </Show>
             <div class="toolbar">
                 <label>
                     "Patient "
@@ -130,7 +142,7 @@ pub fn RecordingBar() -> impl IntoView {
                         }).collect_view()}
                     </select>
                 </label>
-                <button type="button" class="record" data-testid="record" disabled=busy on:click=start>"● Record"</button>
+                <button type="button" class="record" data-testid="record" disabled=move || busy() || elsewhere.get().is_some() on:click=start>"● Record"</button>
                 <button type="button" data-testid="stop" disabled=move || !busy() on:click=move |_| rec.stop()>"■ Stop"</button>
                 <span class="timer" data-testid="record-timer" aria-live="off">{move || if busy() { clock(rec.elapsed_s.get()) } else { "--:--".into() }}</span>
                 <span

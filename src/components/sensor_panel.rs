@@ -42,6 +42,7 @@ fn SensorCard(id: SensorId, controller: LiveController) -> impl IntoView {
                 class=move || format!("light {} {}", state().as_str(), if flash() { "flash" } else { "" })
                 data-testid=format!("sensor-status-{id}")
                 data-state=move || state().as_str()
+                data-packets=move || view_of().map_or(0, |v| v.packets).to_string()
                 role="img"
                 aria-label=move || format!("sensor {id}: {}", state().label())
             >

@@ -27,6 +27,27 @@ pub fn SettingsPage() -> impl IntoView {
             </select>
             <p class="muted">"Applies the next time the receiver is connected."</p>
             <TrialTypesEditor />
+            <DeleteEverything />
+        </section>
+    }
+}
+
+/// Deletes all data on this device, after a confirmation.
+#[component]
+fn DeleteEverything() -> impl IntoView {
+    let study = expect_context::<crate::study::StudyState>();
+    let (confirming, set_confirming) = signal(false);
+    view! {
+        <section aria-label="Delete all data">
+            <h3>"Data on this device"</h3>
+            <p class="muted">"Patients, trials, calibrations and trial types are kept only in this browser (see Privacy under About)."</p>
+            <Show when=move || confirming.get() fallback=move || view! {
+                <button type="button" class="danger" data-testid="delete-all" on:click=move |_| set_confirming.set(true)>"Delete everything on this device"</button>
+            }>
+                <p role="alert">"Delete every patient, trial and calibration on this device? This cannot be undone; export first what you need."</p>
+                <button type="button" class="danger" data-testid="delete-all-confirm" on:click=move |_| study.delete_everything()>"Yes, delete everything"</button>
+                <button type="button" on:click=move |_| set_confirming.set(false)>"Keep my data"</button>
+            </Show>
         </section>
     }
 }

@@ -15,6 +15,8 @@ fn megabytes(bytes: f64) -> String {
 pub fn TrialsPage() -> impl IntoView {
     let study = expect_context::<StudyState>();
     let (disclosure, set_disclosure) = signal(Disclosure::default());
+    // Fresh from the store each time the page opens (another tab may have written).
+    leptos::task::spawn_local(async move { study.reload_trials().await });
     let patient = move || study.patient();
     let on_files = move |e: leptos::ev::Event| {
         let input: web_sys::HtmlInputElement = e.target().unwrap().unchecked_into();

@@ -73,6 +73,28 @@ impl TrialLock {
     }
 }
 
+/// The trials some tab of this origin is recording now (their locks are
+/// held); `None` without Web Locks.
+pub async fn trials_being_recorded() -> Option<Vec<u32>> {
+    let locks = locks()?;
+    let query: Function = Reflect::get(&locks, &"query".into())
+        .ok()?
+        .dyn_into()
+        .ok()?;
+    let promise: Promise = query.call0(&locks).ok()?.dyn_into().ok()?;
+    let snapshot = JsFuture::from(promise).await.ok()?;
+    let held: Array = Reflect::get(&snapshot, &"held".into())
+        .ok()?
+        .dyn_into()
+        .ok()?;
+    Some(
+        held.iter()
+            .filter_map(|l| Reflect::get(&l, &"name".into()).ok()?.as_string())
+            .filter_map(|n| n.strip_prefix("jointlab-recording-")?.parse().ok())
+            .collect(),
+    )
+}
+
 /// Whether some tab of this origin holds the trial's lock; `None` when the
 /// browser has no Web Locks (the caller falls back to the heartbeat).
 pub async fn is_recorded_elsewhere(trial_id: u32) -> Option<bool> {

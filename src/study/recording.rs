@@ -68,7 +68,12 @@ pub struct RecordingController {
     pub trial_type: RwSignal<String>,
     /// The countdown before the next trial, s (0: none).
     pub countdown_s: RwSignal<f64>,
+    /// A trial another tab is recording now, if any.
+    pub recording_elsewhere: RwSignal<Option<u32>>,
 }
+
+/// How often this tab looks for recordings in other tabs, ms.
+const OTHER_TABS_EVERY_MS: u64 = 2_000;
 
 impl RecordingController {
     pub fn new(study: StudyState) -> Self {
@@ -85,6 +90,33 @@ impl RecordingController {
             notes: RwSignal::new(String::new()),
             trial_type: RwSignal::new(String::new()),
             countdown_s: RwSignal::new(0.0),
+            recording_elsewhere: RwSignal::new(None),
+        }
+    }
+
+    /// Starts watching for trials recorded in other tabs (Web Locks).
+    pub fn watch_other_tabs(&self) {
+        let controller = *self;
+        let check = move || {
+            leptos::task::spawn_local(async move {
+                let own = match controller.state.get_untracked() {
+                    RecordingState::Recording { trial_id } => Some(trial_id),
+                    _ => None,
+                };
+                let held = super::liveness::trials_being_recorded()
+                    .await
+                    .unwrap_or_default();
+                let elsewhere = held.into_iter().find(|&id| Some(id) != own);
+                if controller.recording_elsewhere.get_untracked() != elsewhere {
+                    controller.recording_elsewhere.set(elsewhere);
+                }
+            });
+        };
+        check();
+        if let Ok(handle) =
+            set_interval_with_handle(check, std::time::Duration::from_millis(OTHER_TABS_EVERY_MS))
+        {
+            on_cleanup(move || handle.clear());
         }
     }
 

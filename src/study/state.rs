@@ -139,6 +139,10 @@ impl StudyState {
 
     pub async fn reload_trials(&self) {
         let Some(store) = self.store() else { return };
+        // A trial whose recording tab is gone (or whose recording failed) shows as interrupted.
+        if let Err(e) = self.mark_abandoned_trials().await {
+            self.message.set(Some(e.to_string()));
+        }
         if let Err(e) = self.reload_trials_with(&store).await {
             self.message.set(Some(e.to_string()));
         }
@@ -207,6 +211,27 @@ impl StudyState {
             }
         }
         Ok(())
+    }
+
+    /// Deletes every patient, trial, calibration and trial type on this
+    /// device (the page asked for confirmation), then reloads the app.
+    pub fn delete_everything(&self) {
+        let state = *self;
+        leptos::task::spawn_local(async move {
+            if let Some(store) = state.store.try_update(Option::take).flatten() {
+                store.close();
+            }
+            match Store::delete_database(store::DB_NAME).await {
+                Ok(()) => {
+                    if let Some(w) = web_sys::window() {
+                        let _ = w.location().reload();
+                    }
+                }
+                Err(e) => state
+                    .message
+                    .set(Some(format!("Could not delete the data: {e}"))),
+            }
+        });
     }
 
     /// Deletes a trial and its data (the page asked for confirmation).

@@ -87,6 +87,7 @@ window.__installFakeSerial = function install(data) {
     state.unplugged = false;
     serial.dispatchEvent(new Event('connect'));
   };
+  state.total = count;
   window.__fakeSerial = state;
   Object.defineProperty(Navigator.prototype, 'serial', { get: () => serial, configurable: true });
 };

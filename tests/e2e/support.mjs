@@ -27,12 +27,12 @@ const MIME = {
   '.webmanifest': 'application/manifest+json',
 };
 
-/** Serves dist/ on a free loopback port; resolves to { url, close }. */
-export async function serveDist() {
+/** Serves dist/ (or another build folder) on a free loopback port; resolves to { url, close }. */
+export async function serveDist(root = DIST) {
   const server = createServer(async (req, res) => {
     const path = normalize(decodeURIComponent(new URL(req.url, 'http://x').pathname));
-    const file = join(DIST, path.endsWith('/') ? join(path, 'index.html') : path);
-    if (!file.startsWith(DIST)) {
+    const file = join(root, path.endsWith('/') ? join(path, 'index.html') : path);
+    if (!file.startsWith(root)) {
       res.writeHead(403).end();
       return;
     }
