@@ -43,7 +43,7 @@ pub fn TrialTypesEditor() -> impl IntoView {
         <section aria-label="Trial types" data-testid="trial-types">
             <h3>"Trial types"</h3>
             <table class="trial-list">
-                <thead><tr><th scope="col">"Name"</th><th scope="col">"Hand sensor"</th><th scope="col">"Forearm sensor"</th><th scope="col"></th></tr></thead>
+                <thead><tr><th scope="col">"Name"</th><th scope="col">"Hand sensor"</th><th scope="col">"Forearm sensor"</th><th scope="col">"Remove"</th></tr></thead>
                 <tbody>
                     {move || (0..draft.with(Vec::len)).map(|k| {
                         let get = move |f: fn(&TrialType) -> String| draft.with(|d| d.get(k).map(f).unwrap_or_default());
