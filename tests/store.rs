@@ -9,28 +9,16 @@ use wasm_bindgen_test::*;
 wasm_bindgen_test_configure!(run_in_browser);
 
 fn trial(patient_id: u32) -> Trial {
-    Trial {
-        id: None,
+    let mut t = Trial::new(
         patient_id,
-        trial_type: "Shaking task".into(),
-        status: TrialStatus::Recording,
-        started_epoch_ms: 1.7e12,
-        updated_epoch_ms: 1.7e12,
-        duration_s: 0.0,
-        samples: 0,
-        lost: 0,
-        malformed: 0,
-        chunks: 0,
-        hand: Some("11".into()),
-        forearm: Some("12".into()),
-        markers: vec![],
-        gaps: vec![],
-        notes: String::new(),
-        source: "demo".into(),
-        metadata: vec![],
-        rom: None,
-        was_interrupted: false,
-    }
+        "Shaking task",
+        TrialStatus::Recording,
+        1.7e12,
+        "demo",
+    );
+    t.hand = Some("11".into());
+    t.forearm = Some("12".into());
+    t
 }
 
 fn chunk(trial_id: u32, seq: u32) -> Chunk {

@@ -46,6 +46,8 @@ fn draw(canvas: &web_sys::HtmlCanvasElement, s: &LiveSnapshot) {
     };
     let _ = chart
         .configure_mesh()
+        // No minor grid: a hundred fewer canvas lines per redraw, at 10 Hz.
+        .max_light_lines(1)
         .x_desc("time (s)")
         .y_desc("degrees")
         .draw();

@@ -2,6 +2,7 @@
 //! `record` / `stop`, the trial timer, markers (buttons, or the keys M for a
 //! repetition and T for the tap) and notes.
 
+use super::PatientSelect;
 use crate::live::controller::{LiveController, Source};
 use crate::study::recording::TrialRequest;
 use crate::study::{RecordingController, RecordingState, StudyState};
@@ -113,18 +114,7 @@ pub fn RecordingBar() -> impl IntoView {
                 </p>
             </Show>
             <div class="toolbar">
-                <label>
-                    "Patient "
-                    <select data-testid="record-patient" disabled=busy on:change=move |e| {
-                        study.select(event_target_value(&e).parse().ok());
-                    }>
-                        <option value="" selected=move || study.selected.get().is_none()>"(choose)"</option>
-                        {move || study.patients.get().into_iter().map(|p| {
-                            let id = p.id.unwrap_or(0);
-                            view! { <option value=id.to_string() selected=move || study.selected.get() == Some(id)>{p.code.clone()}</option> }
-                        }).collect_view()}
-                    </select>
-                </label>
+                <PatientSelect testid="record-patient" disabled=Signal::derive(busy) />
                 <label>
                     "Trial type "
                     <select data-testid="record-type" disabled=busy on:change=move |e| trial_type.set(event_target_value(&e))>

@@ -109,6 +109,7 @@ fn IntervalPlot(id: SensorId, controller: LiveController) -> impl IntoView {
             let _ = chart
                 .configure_mesh()
                 .disable_x_mesh()
+                .max_light_lines(1)
                 .y_labels(3)
                 .x_labels(3)
                 .draw();

@@ -1,7 +1,7 @@
 //! The Trials page: a patient's trials, their exports (one by one, or all
 //! as a summary CSV, a workbook or a zip), imports, and the storage used.
 
-use crate::components::{TrialCompare, TrialList, TrialView};
+use crate::components::{PatientSelect, TrialCompare, TrialList, TrialView};
 use crate::study::StudyState;
 use jointlab_study::assemble::Disclosure;
 use leptos::prelude::*;
@@ -38,16 +38,7 @@ pub fn TrialsPage() -> impl IntoView {
         <section class="panel" data-testid="page-trials">
             <h2>"Trials"</h2>
             <div class="toolbar">
-                <label>
-                    "Patient "
-                    <select data-testid="trials-patient" on:change=move |e| study.select(event_target_value(&e).parse().ok())>
-                        <option value="" selected=move || study.selected.get().is_none()>"(choose)"</option>
-                        {move || study.patients.get().into_iter().map(|p| {
-                            let id = p.id.unwrap_or(0);
-                            view! { <option value=id.to_string() selected=move || study.selected.get() == Some(id)>{p.code.clone()}</option> }
-                        }).collect_view()}
-                    </select>
-                </label>
+                <PatientSelect testid="trials-patient" />
                 <label class="inline">
                     <input type="checkbox" data-testid="export-identifying" on:change=move |e| set_disclosure.set(Disclosure { identifying: event_target_checked(&e) }) />
                     " Include names and dates in exports"

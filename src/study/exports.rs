@@ -40,6 +40,43 @@ async fn angles(store: &Store, trial: &Trial) -> Result<jointlab_fusion::AngleSe
     process::angles(trial, &recording, Method::Best)
 }
 
+/// A patient's trials, with what their files need to say about each.
+struct PatientTrials {
+    store: Store,
+    patient: Patient,
+    trials: Vec<Trial>,
+    identities: Vec<Identity>,
+}
+
+impl PatientTrials {
+    async fn load(state: &StudyState, patient_id: u32) -> Result<PatientTrials, String> {
+        let (store, patient) = state.context(patient_id)?;
+        let trials = store
+            .trials_of(patient_id)
+            .await
+            .map_err(|e| e.to_string())?;
+        let identities = trials.iter().map(|t| identity(&patient, t)).collect();
+        Ok(PatientTrials {
+            store,
+            patient,
+            trials,
+            identities,
+        })
+    }
+
+    fn refs(&self) -> Vec<TrialRef<'_>> {
+        self.trials
+            .iter()
+            .zip(&self.identities)
+            .map(|(trial, identity)| TrialRef {
+                trial,
+                patient_code: &self.patient.code,
+                identity,
+            })
+            .collect()
+    }
+}
+
 impl StudyState {
     fn report(&self, result: Result<String, String>) {
         self.message.set(Some(match result {
@@ -100,23 +137,9 @@ impl StudyState {
         let state = *self;
         leptos::task::spawn_local(async move {
             let result = async {
-                let (store, patient) = state.context(patient_id)?;
-                let trials = store
-                    .trials_of(patient_id)
-                    .await
-                    .map_err(|e| e.to_string())?;
-                let idents: Vec<Identity> = trials.iter().map(|t| identity(&patient, t)).collect();
-                let refs: Vec<TrialRef> = trials
-                    .iter()
-                    .zip(&idents)
-                    .map(|(trial, identity)| TrialRef {
-                        trial,
-                        patient_code: &patient.code,
-                        identity,
-                    })
-                    .collect();
-                let text = summary::summary_csv(&refs, disclosure);
-                let name = format!("{}_summary.csv", safe_name(&patient.code));
+                let p = PatientTrials::load(&state, patient_id).await?;
+                let text = summary::summary_csv(&p.refs(), disclosure);
+                let name = format!("{}_summary.csv", safe_name(&p.patient.code));
                 download::save(&name, "text/csv", text.as_bytes())?;
                 Ok(format!("Saved {name}."))
             }
@@ -130,30 +153,16 @@ impl StudyState {
         let state = *self;
         leptos::task::spawn_local(async move {
             let result = async {
-                let (store, patient) = state.context(patient_id)?;
-                let trials = store
-                    .trials_of(patient_id)
-                    .await
-                    .map_err(|e| e.to_string())?;
+                let p = PatientTrials::load(&state, patient_id).await?;
                 let mut series = Vec::new();
-                for t in &trials {
-                    series.push(angles(&store, t).await.ok());
+                for t in &p.trials {
+                    series.push(angles(&p.store, t).await.ok());
                 }
-                let idents: Vec<Identity> = trials.iter().map(|t| identity(&patient, t)).collect();
-                let refs: Vec<TrialRef> = trials
-                    .iter()
-                    .zip(&idents)
-                    .map(|(trial, identity)| TrialRef {
-                        trial,
-                        patient_code: &patient.code,
-                        identity,
-                    })
-                    .collect();
                 let sheets: Vec<Option<&jointlab_fusion::AngleSeries>> =
                     series.iter().map(Option::as_ref).collect();
-                let bytes = workbook::workbook(&refs, &sheets, Method::Best.name(), disclosure)
+                let bytes = workbook::workbook(&p.refs(), &sheets, Method::Best.name(), disclosure)
                     .map_err(|e| e.to_string())?;
-                let name = format!("{}.xlsx", safe_name(&patient.code));
+                let name = format!("{}.xlsx", safe_name(&p.patient.code));
                 download::save(
                     &name,
                     "application/vnd.openxmlformats-officedocument.spreadsheetml.sheet",
@@ -171,26 +180,16 @@ impl StudyState {
         let state = *self;
         leptos::task::spawn_local(async move {
             let result = async {
-                let (store, patient) = state.context(patient_id)?;
-                let trials = store
-                    .trials_of(patient_id)
-                    .await
-                    .map_err(|e| e.to_string())?;
+                let p = PatientTrials::load(&state, patient_id).await?;
                 let mut entries = Vec::new();
-                let idents: Vec<Identity> = trials.iter().map(|t| identity(&patient, t)).collect();
-                for (trial, ident) in trials.iter().zip(&idents) {
-                    let stem = file_stem(&patient.code, trial);
-                    let raw = recording_text(&store, &patient, trial, disclosure).await?;
+                for t in p.refs() {
+                    let stem = file_stem(&p.patient.code, t.trial);
+                    let raw = recording_text(&p.store, &p.patient, t.trial, disclosure).await?;
                     entries.push(bundle::Entry {
                         path: format!("recordings/{stem}.csv"),
                         bytes: raw.into_bytes(),
                     });
-                    if let Ok(series) = angles(&store, trial).await {
-                        let t = TrialRef {
-                            trial,
-                            patient_code: &patient.code,
-                            identity: ident,
-                        };
+                    if let Ok(series) = angles(&p.store, t.trial).await {
                         let text = processed::processed_csv(t, Method::Best, &series, disclosure);
                         entries.push(bundle::Entry {
                             path: format!("processed/{stem}_angles.csv"),
@@ -198,23 +197,14 @@ impl StudyState {
                         });
                     }
                 }
-                let refs: Vec<TrialRef> = trials
-                    .iter()
-                    .zip(&idents)
-                    .map(|(trial, identity)| TrialRef {
-                        trial,
-                        patient_code: &patient.code,
-                        identity,
-                    })
-                    .collect();
                 entries.push(bundle::Entry {
                     path: "summary.csv".into(),
-                    bytes: summary::summary_csv(&refs, disclosure).into_bytes(),
+                    bytes: summary::summary_csv(&p.refs(), disclosure).into_bytes(),
                 });
                 let bytes = bundle::bundle(&entries).map_err(|e| e.to_string())?;
-                let name = format!("{}_trials.zip", safe_name(&patient.code));
+                let name = format!("{}_trials.zip", safe_name(&p.patient.code));
                 download::save(&name, "application/zip", &bytes)?;
-                Ok(format!("Saved {name} ({} trials).", trials.len()))
+                Ok(format!("Saved {name} ({} trials).", p.trials.len()))
             }
             .await;
             state.report(result);

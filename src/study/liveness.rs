@@ -73,9 +73,9 @@ impl TrialLock {
     }
 }
 
-/// The trials some tab of this origin is recording now (their locks are
-/// held); `None` without Web Locks.
-pub async fn trials_being_recorded() -> Option<Vec<u32>> {
+/// The names of the Web Locks held by any tab of this origin; `None`
+/// without Web Locks.
+async fn held_lock_names() -> Option<Vec<String>> {
     let locks = locks()?;
     let query: Function = Reflect::get(&locks, &"query".into())
         .ok()?
@@ -90,6 +90,17 @@ pub async fn trials_being_recorded() -> Option<Vec<u32>> {
     Some(
         held.iter()
             .filter_map(|l| Reflect::get(&l, &"name".into()).ok()?.as_string())
+            .collect(),
+    )
+}
+
+/// The trials some tab of this origin is recording now (their locks are
+/// held); `None` without Web Locks.
+pub async fn trials_being_recorded() -> Option<Vec<u32>> {
+    let names = held_lock_names().await?;
+    Some(
+        names
+            .iter()
             .filter_map(|n| n.strip_prefix("jointlab-recording-")?.parse().ok())
             .collect(),
     )
@@ -98,22 +109,6 @@ pub async fn trials_being_recorded() -> Option<Vec<u32>> {
 /// Whether some tab of this origin holds the trial's lock; `None` when the
 /// browser has no Web Locks (the caller falls back to the heartbeat).
 pub async fn is_recorded_elsewhere(trial_id: u32) -> Option<bool> {
-    let locks = locks()?;
-    let query: Function = Reflect::get(&locks, &"query".into())
-        .ok()?
-        .dyn_into()
-        .ok()?;
-    let promise: Promise = query.call0(&locks).ok()?.dyn_into().ok()?;
-    let snapshot = JsFuture::from(promise).await.ok()?;
-    let held: Array = Reflect::get(&snapshot, &"held".into())
-        .ok()?
-        .dyn_into()
-        .ok()?;
     let name = lock_name(trial_id);
-    Some(held.iter().any(|l| {
-        Reflect::get(&l, &"name".into())
-            .ok()
-            .and_then(|n| n.as_string())
-            .is_some_and(|n| n == name)
-    }))
+    Some(held_lock_names().await?.contains(&name))
 }

@@ -153,32 +153,19 @@ impl RecordingController {
         };
         self.state.set(RecordingState::Starting);
         let now = epoch_ms();
-        let trial = Trial {
-            id: None,
-            patient_id: request.patient_id,
-            trial_type: request.trial_type,
-            status: TrialStatus::Recording,
-            started_epoch_ms: now,
-            updated_epoch_ms: now,
-            duration_s: 0.0,
-            samples: 0,
-            lost: 0,
-            malformed: 0,
-            chunks: 0,
-            hand: request.roles.map(|r| r.hand.to_string()),
-            forearm: request.roles.map(|r| r.forearm.to_string()),
-            markers: Vec::new(),
-            gaps: Vec::new(),
-            notes: self.notes.get_untracked(),
-            source: request.source,
-            metadata: Vec::new(),
-            rom: None,
-            was_interrupted: false,
-        };
+        let mut trial = Trial::new(
+            request.patient_id,
+            &request.trial_type,
+            TrialStatus::Recording,
+            now,
+            &request.source,
+        );
+        trial.hand = request.roles.map(|r| r.hand.to_string());
+        trial.forearm = request.roles.map(|r| r.forearm.to_string());
+        trial.notes = self.notes.get_untracked();
         let controller = *self;
         leptos::task::spawn_local(async move {
             // The stored calibrations of this pair travel in the trial's metadata.
-            let mut trial = trial;
             if let (Some(hand), Some(forearm), Ok(records)) = (
                 trial.hand.clone(),
                 trial.forearm.clone(),

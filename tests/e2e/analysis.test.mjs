@@ -7,18 +7,10 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, readFileSync, writeFileSync, mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial } from './support.mjs';
+import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial, createPatient } from './support.mjs';
 
 const app = useServedApp();
 const work = mkdtempSync(join(tmpdir(), 'jointlab-analysis-'));
-
-async function createPatient(page, code) {
-  await page.getByTestId('nav-patients').click();
-  await page.getByTestId('patient-new').click();
-  await page.getByTestId('patient-code').fill(code);
-  await page.getByTestId('patient-save').click();
-  await page.getByTestId('patient-code-text').filter({ hasText: code }).first().waitFor();
-}
 
 async function recordAndStop(page, ms) {
   await page.getByTestId('nav-live').click();

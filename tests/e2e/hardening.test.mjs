@@ -9,27 +9,13 @@ import { readFileSync, mkdtempSync, writeFileSync, mkdirSync, cpSync } from 'nod
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
 import { createRequire } from 'node:module';
-import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial, OUTPUT, DIST, serveDist } from './support.mjs';
+import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial, OUTPUT, DIST, serveDist, createPatient, startDemo } from './support.mjs';
 
 const app = useServedApp();
 const work = mkdtempSync(join(tmpdir(), 'jointlab-hard-'));
 const require = createRequire(import.meta.url);
 const axeSource = readFileSync(require.resolve('axe-core/axe.min.js'), 'utf8');
 const STRESS_S = Number(process.env.STRESS_SECONDS ?? 300);
-
-async function createPatient(page, code) {
-  await page.getByTestId('nav-patients').click();
-  await page.getByTestId('patient-new').click();
-  await page.getByTestId('patient-code').fill(code);
-  await page.getByTestId('patient-save').click();
-  await page.getByTestId('patient-code-text').filter({ hasText: code }).first().waitFor();
-}
-
-async function startDemo(page) {
-  await page.getByTestId('nav-live').click();
-  await page.getByTestId('demo').click();
-  await page.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 10000 });
-}
 
 test('installable, works with the network gone, and asks for nothing but its own files', async () => {
   const page = await app.context.newPage();

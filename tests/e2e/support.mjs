@@ -124,3 +124,20 @@ export function useServedApp() {
   });
   return env;
 }
+
+/** Creates a patient on the Patients page (it becomes the selected one). */
+export async function createPatient(page, code, name) {
+  await page.getByTestId('nav-patients').click();
+  await page.getByTestId('patient-new').click();
+  await page.getByTestId('patient-code').fill(code);
+  if (name) await page.getByTestId('patient-name').fill(name);
+  await page.getByTestId('patient-save').click();
+  await page.getByTestId('patient-code-text').filter({ hasText: code }).first().waitFor();
+}
+
+/** Starts the built-in simulated sensors and waits for both to be online. */
+export async function startDemo(page) {
+  await page.getByTestId('nav-live').click();
+  await page.getByTestId('demo').click();
+  await page.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 10000 });
+}

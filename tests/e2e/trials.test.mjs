@@ -5,20 +5,10 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial } from './support.mjs';
+import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial, createPatient } from './support.mjs';
 
 const app = useServedApp();
 const work = mkdtempSync(join(tmpdir(), 'jointlab-trials-'));
-
-/** Creates a patient on the Patients page; it becomes the selected one. */
-async function createPatient(page, code, name) {
-  await page.getByTestId('nav-patients').click();
-  await page.getByTestId('patient-new').click();
-  await page.getByTestId('patient-code').fill(code);
-  if (name) await page.getByTestId('patient-name').fill(name);
-  await page.getByTestId('patient-save').click();
-  await page.getByTestId('patient-code-text').filter({ hasText: code }).first().waitFor();
-}
 
 /** Opens the Trials page on the patient with this code. */
 async function openTrials(page, code) {

@@ -89,6 +89,22 @@ pub fn metadata(
     m
 }
 
+/// What processing needs: the trial's own metadata (calibrations, an
+/// imported file's keys) and its roles.
+fn processing_metadata(trial: &Trial) -> Metadata {
+    let mut m = Metadata::default();
+    for (key, value) in &trial.metadata {
+        m.set(key, value);
+    }
+    if let Some(hand) = &trial.hand {
+        m.set("hand", hand);
+    }
+    if let Some(forearm) = &trial.forearm {
+        m.set("forearm", forearm);
+    }
+    m
+}
+
 /// Metadata values are one line each.
 fn one_line(text: &str) -> String {
     text.split(['\r', '\n']).collect::<Vec<_>>().join(" ")
@@ -131,16 +147,6 @@ pub fn recording_csv(
 
 /// The trial as a [`Recording`], for processing.
 pub fn recording(trial: &Trial, chunks: &[Chunk]) -> Result<Recording, AssembleError> {
-    let mut m = Metadata::default();
-    for (key, value) in &trial.metadata {
-        m.set(key, value);
-    }
-    if let Some(hand) = &trial.hand {
-        m.set("hand", hand);
-    }
-    if let Some(forearm) = &trial.forearm {
-        m.set("forearm", forearm);
-    }
-    let text = recording_csv(&m, trial, chunks)?;
+    let text = recording_csv(&processing_metadata(trial), trial, chunks)?;
     Recording::parse(text.as_bytes()).map_err(AssembleError::Format)
 }

@@ -103,38 +103,32 @@ pub fn import(
         _ => stats.iter().map(|(_, s)| s.span_ms).max().unwrap_or(0) as f64 / 1000.0,
     };
     let meta = &recording.metadata;
-    let mut trial = Trial {
-        id: None,
+    let mut trial = Trial::new(
         patient_id,
-        trial_type: meta.get("trial_type").unwrap_or(default_type).into(),
-        status: TrialStatus::Imported,
-        started_epoch_ms: now_epoch_ms,
-        updated_epoch_ms: now_epoch_ms,
-        duration_s,
-        samples: recording.rows.len() as u64,
-        lost: stats.iter().map(|(_, s)| s.lost).sum(),
-        malformed,
-        chunks: 0,
-        hand: meta.hand().map(|id| id.to_string()),
-        forearm: meta.forearm().map(|id| id.to_string()),
-        markers: Vec::new(),
-        gaps: Vec::new(),
-        notes: meta.get("notes").unwrap_or_default().into(),
-        source: format!("file {file_name}"),
-        metadata: meta
-            .entries
-            .iter()
-            .filter(|(k, _)| {
-                !matches!(
-                    k.as_str(),
-                    "hand" | "forearm" | "trial_type" | "notes" | "status"
-                )
-            })
-            .cloned()
-            .collect(),
-        rom: None,
-        was_interrupted: false,
-    };
+        meta.get("trial_type").unwrap_or(default_type),
+        TrialStatus::Imported,
+        now_epoch_ms,
+        &format!("file {file_name}"),
+    );
+    trial.duration_s = duration_s;
+    trial.samples = recording.rows.len() as u64;
+    trial.lost = stats.iter().map(|(_, s)| s.lost).sum();
+    trial.malformed = malformed;
+    trial.hand = meta.hand().map(|id| id.to_string());
+    trial.forearm = meta.forearm().map(|id| id.to_string());
+    trial.notes = meta.get("notes").unwrap_or_default().into();
+    // The file's own metadata, less what the trial record holds itself.
+    trial.metadata = meta
+        .entries
+        .iter()
+        .filter(|(k, _)| {
+            !matches!(
+                k.as_str(),
+                "hand" | "forearm" | "trial_type" | "notes" | "status"
+            )
+        })
+        .cloned()
+        .collect();
     let chunks: Vec<Chunk> = recording
         .rows
         .chunks(ROWS_PER_CHUNK)

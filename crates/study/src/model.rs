@@ -360,6 +360,39 @@ pub struct Trial {
 }
 
 impl Trial {
+    /// A new trial of `patient_id`, started at `started_epoch_ms`, with no
+    /// data yet; `source` is `serial`, `demo` or `file NAME`.
+    pub fn new(
+        patient_id: u32,
+        trial_type: &str,
+        status: TrialStatus,
+        started_epoch_ms: f64,
+        source: &str,
+    ) -> Trial {
+        Trial {
+            id: None,
+            patient_id,
+            trial_type: trial_type.into(),
+            status,
+            started_epoch_ms,
+            updated_epoch_ms: started_epoch_ms,
+            duration_s: 0.0,
+            samples: 0,
+            lost: 0,
+            malformed: 0,
+            chunks: 0,
+            hand: None,
+            forearm: None,
+            markers: Vec::new(),
+            gaps: Vec::new(),
+            notes: String::new(),
+            source: source.into(),
+            metadata: Vec::new(),
+            rom: None,
+            was_interrupted: false,
+        }
+    }
+
     /// Packets lost as a percentage of those sent.
     pub fn loss_percent(&self) -> f64 {
         let sent = self.samples + self.lost;

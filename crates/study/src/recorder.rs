@@ -191,28 +191,15 @@ mod tests {
     }
 
     fn trial() -> Trial {
-        Trial {
-            id: Some(1),
-            patient_id: 1,
-            trial_type: "Active range of motion".into(),
-            status: TrialStatus::Recording,
-            started_epoch_ms: 1.0e12,
-            updated_epoch_ms: 0.0,
-            duration_s: 0.0,
-            samples: 0,
-            lost: 0,
-            malformed: 0,
-            chunks: 0,
-            hand: None,
-            forearm: None,
-            markers: vec![],
-            gaps: vec![],
-            notes: String::new(),
-            source: "demo".into(),
-            metadata: vec![],
-            rom: None,
-            was_interrupted: false,
-        }
+        let mut t = Trial::new(
+            1,
+            "Active range of motion",
+            TrialStatus::Recording,
+            1.0e12,
+            "demo",
+        );
+        t.id = Some(1);
+        t
     }
 
     /// 10 ms apart per sensor, two sensors, for `seconds`, starting at host `t0`.

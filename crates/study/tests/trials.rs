@@ -22,28 +22,17 @@ fn simulated(name: &str, seconds: f64) -> (Vec<jointlab_sim::simulator::HostLine
 }
 
 fn new_trial() -> Trial {
-    Trial {
-        id: Some(7),
-        patient_id: 1,
-        trial_type: "Active range, \"left\"".into(),
-        status: TrialStatus::Recording,
-        started_epoch_ms: 1.7e12,
-        updated_epoch_ms: 0.0,
-        duration_s: 0.0,
-        samples: 0,
-        lost: 0,
-        malformed: 0,
-        chunks: 0,
-        hand: Some("11".into()),
-        forearm: Some("12".into()),
-        markers: vec![],
-        gaps: vec![],
-        notes: String::new(),
-        source: "demo".into(),
-        metadata: vec![],
-        rom: None,
-        was_interrupted: false,
-    }
+    let mut t = Trial::new(
+        1,
+        "Active range, \"left\"",
+        TrialStatus::Recording,
+        1.7e12,
+        "demo",
+    );
+    t.id = Some(7);
+    t.hand = Some("11".into());
+    t.forearm = Some("12".into());
+    t
 }
 
 /// Records `lines` the way the app does: decode, push, flush when due.
