@@ -1,23 +1,36 @@
-//! The new-patient form: a study code is required; name, date of birth,
-//! affected side and notes are optional and stay on this device.
+//! The patient form, for a new patient or to edit one: a study code is
+//! required; name, date of birth, affected side and notes are optional and
+//! stay on this device.
 
 use crate::study::StudyState;
 use jointlab_study::{Patient, Side};
 use leptos::prelude::*;
 
 #[component]
-pub fn PatientForm(on_done: Callback<()>) -> impl IntoView {
+pub fn PatientForm(
+    on_done: Callback<()>,
+    #[prop(optional)] editing: Option<Patient>,
+) -> impl IntoView {
     let study = expect_context::<StudyState>();
-    let (code, set_code) = signal(String::new());
-    let (name, set_name) = signal(String::new());
-    let (birth, set_birth) = signal(String::new());
-    let (side, set_side) = signal(String::new());
-    let (notes, set_notes) = signal(String::new());
+    let start = editing.clone().unwrap_or_else(|| Patient::with_code(""));
+    let (code, set_code) = signal(start.code.clone());
+    let (name, set_name) = signal(start.name.clone().unwrap_or_default());
+    let (birth, set_birth) = signal(start.birth_date.clone().unwrap_or_default());
+    let (side, set_side) = signal(
+        start
+            .side
+            .map(|s| s.label().to_string())
+            .unwrap_or_default(),
+    );
+    let (notes, set_notes) = signal(start.notes.clone());
+    let current_side = side.get_untracked();
     let (error, set_error) = signal(None::<String>);
     let save = move |e: leptos::ev::SubmitEvent| {
         e.prevent_default();
         let optional = |s: String| Some(s.trim().to_string()).filter(|s| !s.is_empty());
-        let mut patient = Patient::with_code(&code.get_untracked());
+        // An edit keeps the record's id, study and creation time.
+        let mut patient = editing.clone().unwrap_or_else(|| Patient::with_code(""));
+        patient.code = code.get_untracked().trim().to_string();
         patient.name = optional(name.get_untracked());
         patient.birth_date = optional(birth.get_untracked());
         patient.side = Side::from_label(&side.get_untracked());
@@ -45,7 +58,7 @@ pub fn PatientForm(on_done: Callback<()>) -> impl IntoView {
                 <label>"Affected side "
                     <select data-testid="patient-side" on:change=move |e| set_side.set(event_target_value(&e))>
                         <option value="">"—"</option>
-                        {Side::ALL.into_iter().map(|s| view! { <option value=s.label()>{s.label()}</option> }).collect_view()}
+                        {Side::ALL.into_iter().map(|s| view! { <option value=s.label() selected=current_side == s.label()>{s.label()}</option> }).collect_view()}
                     </select>
                 </label>
                 <label class="block">"Notes " <textarea data-testid="patient-notes" rows="2" prop:value=notes on:input=move |e| set_notes.set(event_target_value(&e))></textarea></label>

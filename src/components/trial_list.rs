@@ -41,6 +41,7 @@ pub fn TrialList(disclosure: ReadSignal<Disclosure>) -> impl IntoView {
 fn TrialRow(trial: Trial, disclosure: ReadSignal<Disclosure>) -> impl IntoView {
     let study = expect_context::<StudyState>();
     let rec = expect_context::<RecordingController>();
+    let live = expect_context::<crate::live::controller::LiveController>();
     let (confirming, set_confirming) = signal(false);
     let id = trial.id.unwrap_or(0);
     let rom = trial.rom.as_ref().map_or("—".to_string(), |r| {
@@ -90,7 +91,13 @@ fn TrialRow(trial: Trial, disclosure: ReadSignal<Disclosure>) -> impl IntoView {
                 <button type="button" data-testid="export-csv" on:click=move |_| study.export_recording(t1.clone(), disclosure.get_untracked())>"Raw CSV"</button>
                 <button type="button" data-testid="export-processed" on:click=move |_| study.export_processed(t2.clone(), disclosure.get_untracked())>"Angles CSV"</button>
                 <Show when=move || interrupted>
-                    <button type="button" data-testid="trial-resume" on:click={ let t = t3.clone(); move |_| rec.resume(t.clone()) }>"Resume"</button>
+                    <button type="button" data-testid="trial-resume" on:click={ let t = t3.clone(); move |_| {
+                        if live.source.get_untracked() == crate::live::controller::Source::None {
+                            study.message.set(Some("To resume, connect the receiver or start the demo first (Live page).".into()));
+                        } else {
+                            rec.resume(t.clone());
+                        }
+                    } }>"Resume"</button>
                     <button type="button" data-testid="trial-close" on:click={ let t = t4.clone(); move |_| rec.close(t.clone()) }>"Close"</button>
                 </Show>
                 <Show

@@ -11,6 +11,7 @@ pub fn PatientsPage() -> impl IntoView {
     let set_page = expect_context::<WriteSignal<Page>>();
     let (adding, set_adding) = signal(false);
     let (confirm_delete, set_confirm_delete) = signal(None::<u32>);
+    let (editing, set_editing) = signal(None::<jointlab_study::Patient>);
     let show = study.show_identifying;
     view! {
         <section class="panel" data-testid="page-patients">
@@ -25,11 +26,16 @@ pub fn PatientsPage() -> impl IntoView {
             <Show when=move || adding.get()>
                 <PatientForm on_done=Callback::new(move |_| set_adding.set(false)) />
             </Show>
+            {move || editing.get().map(|p| view! {
+                <h3>{format!("Edit {}", p.code)}</h3>
+                <PatientForm on_done=Callback::new(move |_| set_editing.set(None)) editing=p />
+            })}
             <p class="message" role="status" data-testid="study-message">{move || study.message.get().unwrap_or_default()}</p>
             <ul class="patient-list" data-testid="patient-list">
                 <For each=move || study.patients.get() key=|p| (p.id, p.code.clone(), p.name.clone()) let:patient>
                     {
                         let id = patient.id.unwrap_or(0);
+                        let to_edit = patient.clone();
                         let details = format!(
                             "{}{}{}",
                             patient.name.clone().unwrap_or_default(),
@@ -45,6 +51,7 @@ pub fn PatientsPage() -> impl IntoView {
                                     <span data-testid="patient-code-text">{patient.code.clone()}</span>
                                 </button>
                                 <span class="muted" data-testid="patient-details" hidden=move || !show.get()>{details.clone()}</span>
+                                <button type="button" data-testid="patient-edit" on:click=move |_| set_editing.set(Some(to_edit.clone()))>"Edit"</button>
                                 <Show
                                     when=move || confirm_delete.get() == Some(id)
                                     fallback=move || view! { <button type="button" data-testid="patient-delete" on:click=move |_| set_confirm_delete.set(Some(id))>"Delete"</button> }

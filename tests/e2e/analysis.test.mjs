@@ -111,7 +111,7 @@ test('a table calibration matches the command line and goes with the next trial'
   assert.ok(Math.abs(found - expected) < 0.1, `app ${found}, command line ${expected}`);
   await screenshot(page, 'calibrate');
   await recordAndStop(page, 1500);
-  const row = page.locator('[data-testid^="trial-"]').first();
+  const row = page.locator('[data-testid^="trial-"][data-status]').first();
   const csv = await exportCsv(page, row);
   const stored = parseFloat(csv.match(/^# table_offset_deg=(-?[\d.]+)$/m)[1]);
   assert.ok(Math.abs(stored - found) < 0.01, 'the trial carries the calibration');

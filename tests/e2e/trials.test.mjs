@@ -94,7 +94,7 @@ test('the exported CSV holds exactly the lines streamed', async () => {
   await page.getByTestId('stop').click();
   await page.getByTestId('record-message').filter({ hasText: 'saved' }).waitFor({ timeout: 10000 });
   await openTrials(page, 'CP-EXACT');
-  const row = page.locator('[data-testid^="trial-"]').first();
+  const row = page.locator('[data-testid^="trial-"][data-status]').first();
   const { text } = await download(page, row.getByTestId('export-csv'));
   const exported = dataRows(text).map((r) => r.slice(r.indexOf(',') + 1));
   const streamed = lines.map(([, l]) => l.trim()).filter((l) => /^\d\d,/.test(l));
@@ -123,8 +123,22 @@ test('a tab closed mid-recording leaves an interrupted trial missing at most 1 s
   await row.waitFor({ timeout: 10000 });
   const stored = Number(await row.getAttribute('data-samples'));
   assert.ok(stored >= received - 200, `at most 1 s (200 rows) missing: ${stored} stored of ${received} seen`);
-  await row.getByTestId('trial-close').click();
-  await reopened.locator('[data-testid^="trial-"]').filter({ hasText: 'complete (was interrupted)' }).first().waitFor({ timeout: 10000 });
+  // Resume it: the time between is a gap, and the trial grows.
+  await reopened.getByTestId('nav-live').click();
+  await reopened.getByTestId('demo').click();
+  await reopened.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 10000 });
+  await openTrials(reopened, 'CP-CRASH');
+  await reopened.locator('[data-testid^="trial-"][data-status="interrupted"]').first().getByTestId('trial-resume').click();
+  await reopened.getByTestId('nav-live').click();
+  await reopened.waitForTimeout(2500);
+  await reopened.getByTestId('stop').click();
+  await reopened.getByTestId('record-message').filter({ hasText: 'saved' }).waitFor({ timeout: 10000 });
+  await openTrials(reopened, 'CP-CRASH');
+  const resumed = reopened.locator('[data-testid^="trial-"][data-status]').filter({ hasText: 'complete (was interrupted)' }).first();
+  await resumed.waitFor({ timeout: 10000 });
+  const after = Number(await resumed.getAttribute('data-samples'));
+  assert.ok(after > stored + 300, `the resumed part was added: ${stored} then ${after}; ${await reopened.getByTestId('trials-message').textContent()}`);
+  assert.match(await resumed.getByTestId('trial-status').textContent(), /s missing at/, 'the gap is shown');
   await reopened.close();
 });
 
@@ -133,13 +147,13 @@ test('imports: a malformed file is refused with its name and line, a thesis file
   await page.goto(app.server.url);
   await createPatient(page, 'CP-IMPORT');
   await openTrials(page, 'CP-IMPORT');
-  const before = await page.locator('[data-testid^="trial-"]').count();
+  const before = await page.locator('[data-testid^="trial-"][data-status]').count();
   const bad = 'host_ms,sensor,timestamp,ax,ay,az,gx,gy,gz,mx,my,mz\n1,11,0,1,2,3,4,5,6,7,8,9\n2,11,10,1,2\n3,11,x,1,2,3,4,5,6,7,8,9\n';
   await page.getByTestId('import-file').setInputFiles({ name: 'broken.csv', mimeType: 'text/csv', buffer: Buffer.from(bad) });
   const message = page.getByTestId('trials-message');
   await message.filter({ hasText: 'broken.csv' }).waitFor();
   assert.match(await message.textContent(), /Not imported: broken\.csv, line 3: /);
-  assert.equal(await page.locator('[data-testid^="trial-"]').count(), before, 'nothing was stored');
+  assert.equal(await page.locator('[data-testid^="trial-"][data-status]').count(), before, 'nothing was stored');
 
   const thesis = readFileSync(join(work, 'fixed-angle-30.rec.csv'), 'utf8')
     .split('\n').filter((l) => /^[\d.]+,\d\d,/.test(l)).slice(0, 2000).map((l) => l.slice(l.indexOf(',') + 1)).join('\r\n');
@@ -188,5 +202,24 @@ test("trial types are the user's: added, saved, offered when recording; duplicat
   await names.nth(1).press('Tab');
   await page.getByTestId('trial-types-save').click();
   await page.getByTestId('trial-types-error').filter({ hasText: 'listed twice' }).waitFor();
+  await page.close();
+});
+
+test("a patient's details can be edited, and stay hidden until asked for", async () => {
+  const page = await app.context.newPage();
+  await page.goto(app.server.url);
+  await createPatient(page, 'CP-EDIT', 'First Name');
+  const item = page.getByTestId('patient-item').filter({ hasText: 'CP-EDIT' });
+  await item.getByTestId('patient-edit').click();
+  await page.getByTestId('patient-name').fill('Second Name');
+  await page.getByTestId('patient-side').selectOption('left');
+  await page.getByTestId('patient-save').click();
+  await page.reload();
+  await page.getByTestId('nav-patients').click();
+  const details = page.getByTestId('patient-item').filter({ hasText: 'CP-EDIT' }).getByTestId('patient-details');
+  assert.ok(!(await details.isVisible()), 'hidden by default');
+  await page.getByTestId('show-identifying').check();
+  assert.match(await details.textContent(), /^Second Name, affected side: left$/);
+  assert.equal(await page.getByTestId('patient-item').filter({ hasText: 'CP-EDIT' }).count(), 1, 'edited, not duplicated');
   await page.close();
 });
