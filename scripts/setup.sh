@@ -47,11 +47,16 @@ if ! grep -q "wasm_bindgen = \"$WASM_BINDGEN_VERSION\"" Trunk.toml; then
   exit 1
 fi
 
-# The pinned nightly (rust-nightly.txt) and cargo-fuzz, for the fuzz runs.
+# The pinned nightly (rust-nightly.txt): cargo fuzz, and with rust-src the
+# ATmega328P build of the protocol's firmware subset (avr-none, build-std).
 NIGHTLY=$(cat rust-nightly.txt)
 if ! rustup run "$NIGHTLY" rustc --version >/dev/null 2>&1; then
-  say "installing the $NIGHTLY toolchain (for cargo fuzz)"
-  rustup toolchain install "$NIGHTLY" --profile minimal
+  say "installing the $NIGHTLY toolchain (for cargo fuzz and the AVR build)"
+  rustup toolchain install "$NIGHTLY" --profile minimal --component rust-src
+fi
+if [ ! -d "$(rustup run "$NIGHTLY" rustc --print sysroot)/lib/rustlib/src/rust/library/core" ]; then
+  say "adding rust-src to $NIGHTLY (for the AVR build)"
+  rustup component add rust-src --toolchain "$NIGHTLY"
 fi
 if [ "$(cargo fuzz --version 2>/dev/null)" != "cargo-fuzz 0.13.2" ]; then
   say "installing cargo-fuzz 0.13.2 (about 3 minutes)"

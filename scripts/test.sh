@@ -26,9 +26,15 @@ cargo fmt --manifest-path firmware/Cargo.toml --all -- --check
 cargo clippy --manifest-path firmware/Cargo.toml --all-targets --locked -- -D warnings
 cargo test --manifest-path firmware/Cargo.toml --locked
 
-step "the protocol and fusion crates build without std"
+step "the protocol crate builds without std (and without an allocator, as the firmware needs it), and fusion without std"
 cargo build -p jointlab-protocol --no-default-features --target wasm32-unknown-unknown --locked --quiet
+cargo build -p jointlab-protocol --no-default-features --features alloc --target wasm32-unknown-unknown --locked --quiet
 cargo build -p jointlab-fusion --locked --quiet
+
+step "the protocol's firmware subset builds for the ATmega328P (avr-none, build-std core, pinned nightly)"
+cargo +"$(cat rust-nightly.txt)" build -p jointlab-protocol --no-default-features --release --quiet \
+  --target avr-none -Zbuild-std=core --target-dir target/avr \
+  --config 'target.avr-none.rustflags=["-C", "target-cpu=atmega328p"]'
 
 step "browser unit tests (wasm-bindgen-test in headless Chromium)"
 cargo test -p jointlab-app --target wasm32-unknown-unknown --locked

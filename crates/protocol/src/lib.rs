@@ -14,25 +14,37 @@
 //! | [`recording`] | the Recording CSV of `contracts.md` section 2, reader and writer |
 //! | [`summary`] | per-sensor statistics of a whole recording |
 //!
-//! `no_std` with `alloc`, so the firmware can share the formats; the `std`
-//! feature (default) adds the file adapters.
+//! Features: with none, `no_std` and no allocator, the part the firmware
+//! shares (packet, lines, radio packet, malformed reasons); `alloc` adds
+//! the decoder, stream statistics, clock fit and the Recording CSV; `std`
+//! (default) adds the file adapters.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
+#[cfg(any(feature = "alloc", test))]
 extern crate alloc;
 
-pub mod clock;
-pub mod decoder;
 pub mod line;
 pub mod malformed;
 pub mod packet;
 pub mod radio;
+
+#[cfg(feature = "alloc")]
+pub mod clock;
+#[cfg(feature = "alloc")]
+pub mod decoder;
+#[cfg(feature = "alloc")]
 pub mod recording;
+#[cfg(feature = "alloc")]
 pub mod stream;
+#[cfg(feature = "alloc")]
 pub mod summary;
 
+#[cfg(feature = "alloc")]
 pub use clock::ClockFit;
+#[cfg(feature = "alloc")]
 pub use decoder::{Decoded, LineDecoder};
 pub use line::{format_v1, format_v2, parse_line};
 pub use malformed::{Malformed, MalformedCounts};
 pub use packet::{Packet, Scale, SensorId, Status};
+#[cfg(feature = "alloc")]
 pub use stream::{SampleEvent, StreamStats, StreamTracker};
