@@ -43,8 +43,8 @@ struct Active {
     /// Tells other tabs this trial is being recorded.
     lock: TrialLock,
     recorder: TrialRecorder,
-    /// The session's malformed count when recording began.
-    malformed_at_start: u64,
+    /// The session's malformed count at the last tick (`None` before the first).
+    malformed_seen: Option<u64>,
 }
 
 /// A cheap, copyable handle.
@@ -193,7 +193,7 @@ impl RecordingController {
             lock: TrialLock::hold(id),
             trial,
             recorder,
-            malformed_at_start: u64::MAX,
+            malformed_seen: None,
         }));
         self.state.set(RecordingState::Recording { trial_id: id });
     }
@@ -255,12 +255,13 @@ impl RecordingController {
             .active
             .try_update_value(|a| {
                 let a = a.as_mut()?;
-                if a.malformed_at_start == u64::MAX {
-                    a.malformed_at_start = malformed_total;
-                }
+                // Only what arrived since the last tick counts (none before the trial).
+                let seen = a
+                    .malformed_seen
+                    .replace(malformed_total)
+                    .unwrap_or(malformed_total);
                 a.recorder
-                    .count_malformed(malformed_total.saturating_sub(a.malformed_at_start));
-                a.malformed_at_start = malformed_total;
+                    .count_malformed(malformed_total.saturating_sub(seen));
                 self.elapsed_s.set(a.recorder.elapsed_s(now));
                 self.samples.set(a.recorder.samples());
                 let chunk = a.recorder.take_due_chunk(now)?;

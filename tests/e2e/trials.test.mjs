@@ -155,6 +155,7 @@ test('imports: a malformed file is refused with its name and line, a thesis file
   assert.match(await message.textContent(), /Not imported: broken\.csv, line 3: /);
   assert.equal(await page.locator('[data-testid^="trial-"][data-status]').count(), before, 'nothing was stored');
 
+  jointlab('simulate', '--scenario', 'fixed-angle-30', '--seed', '5', '-o', work); // each test makes its own files
   const thesis = readFileSync(join(work, 'fixed-angle-30.rec.csv'), 'utf8')
     .split('\n').filter((l) => /^[\d.]+,\d\d,/.test(l)).slice(0, 2000).map((l) => l.slice(l.indexOf(',') + 1)).join('\r\n');
   await page.getByTestId('import-file').setInputFiles({ name: 'thesis.txt', mimeType: 'text/plain', buffer: Buffer.from(thesis) });
