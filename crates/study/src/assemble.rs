@@ -2,7 +2,7 @@
 //! in order. The Recording CSV export is this text as is, so it holds the
 //! rows exactly as they were stored.
 
-use crate::model::{Chunk, Trial};
+use crate::model::{Chunk, Gap, Trial};
 use jointlab_protocol::recording::{Metadata, Recording, RecordingError, HEADER};
 use std::fmt::Write;
 
@@ -53,24 +53,15 @@ pub fn metadata(
     disclosure: Disclosure,
     identity: &Identity,
 ) -> Metadata {
-    let mut m = Metadata::default();
-    for (key, value) in &trial.metadata {
-        m.set(key, value);
-    }
-    if let Some(hand) = &trial.hand {
-        m.set("hand", hand);
-    }
-    if let Some(forearm) = &trial.forearm {
-        m.set("forearm", forearm);
-    }
+    let mut m = processing_metadata(trial);
     m.set("patient", one_line(patient_code));
     m.set("trial_type", one_line(&trial.trial_type));
     m.set("status", trial.status.label());
     if trial.was_interrupted {
         m.set("interrupted", "true");
     }
-    for gap in &trial.gaps {
-        m.set("gap", format!("{:.3}s+{:.3}s", gap.at_s, gap.length_s));
+    if !trial.gaps.is_empty() {
+        m.set("gaps", gaps_value(&trial.gaps));
     }
     if !trial.notes.trim().is_empty() {
         m.set("notes", one_line(&trial.notes));
@@ -103,6 +94,15 @@ fn processing_metadata(trial: &Trial) -> Metadata {
         m.set("forearm", forearm);
     }
     m
+}
+
+/// Every gap in one value, as `AT_s+LENGTH_s` entries joined by `;`
+/// (a metadata key holds one value, so one key per gap would keep only the last).
+fn gaps_value(gaps: &[Gap]) -> String {
+    gaps.iter()
+        .map(|g| format!("{:.3}s+{:.3}s", g.at_s, g.length_s))
+        .collect::<Vec<_>>()
+        .join(";")
 }
 
 /// Metadata values are one line each.

@@ -26,6 +26,6 @@ pub mod recorder;
 pub mod rom;
 
 pub use model::{
-    CalibrationKind, CalibrationRecord, Chunk, Marker, MarkerKind, Patient, Side, Study, Trial,
-    TrialStatus, TrialType,
+    CalibrationKind, CalibrationRecord, Chunk, Gap, Marker, MarkerKind, Patient, Side, Study,
+    Trial, TrialStatus, TrialType,
 };

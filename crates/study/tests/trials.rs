@@ -9,7 +9,7 @@ use jointlab_study::assemble::{self, Disclosure, Identity};
 use jointlab_study::export::{bundle, processed, summary, workbook, TrialRef};
 use jointlab_study::import::import;
 use jointlab_study::recorder::TrialRecorder;
-use jointlab_study::{process, Chunk, Trial, TrialStatus};
+use jointlab_study::{process, Chunk, Gap, Trial, TrialStatus};
 use std::io::Read;
 
 fn simulated(name: &str, seconds: f64) -> (Vec<jointlab_sim::simulator::HostLine>, Recording) {
@@ -285,4 +285,27 @@ fn bare_thesis_files_import_and_bad_files_name_the_line() {
     assert!(err.to_string().starts_with("c.csv, line 1:"), "{err}");
     let err = import("d.bin", &[0xff, 0xfe, 0x00], 1, "x", 0.0).unwrap_err();
     assert!(err.to_string().contains("not a text file"), "{err}");
+}
+
+#[test]
+fn every_gap_reaches_the_exported_metadata() {
+    let (lines, _) = simulated("fixed-angle-30", 4.0);
+    let (mut trial, chunks, _) = record(&lines);
+    trial.gaps = vec![
+        Gap {
+            at_s: 1.25,
+            length_s: 0.75,
+        },
+        Gap {
+            at_s: 3.0,
+            length_s: 12.5,
+        },
+    ];
+    let meta = assemble::metadata(&trial, "CP-01", Disclosure::default(), &Identity::default());
+    let csv = assemble::recording_csv(&meta, &trial, &chunks).unwrap();
+    let recording = Recording::parse(csv.as_bytes()).unwrap();
+    assert_eq!(
+        recording.metadata.get("gaps"),
+        Some("1.250s+0.750s;3.000s+12.500s")
+    );
 }
