@@ -12,9 +12,12 @@ WASM_BINDGEN_VERSION=$(awk '/^name = "wasm-bindgen"$/ {getline; gsub(/version = 
 say() { printf '\033[1msetup:\033[0m %s\n' "$*"; }
 as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 
-# Debian packages: Chromium and its driver for the browser tests.
+# Debian packages: Chromium and its driver for the browser tests; avr-gcc
+# and avr-libc to link the firmware (binutils-avr's avr-objdump and avr-size
+# inspect it); clang, make, libelf, zlib, libzstd and pkg-config to build
+# simavr for the firmware's simulator tests (avr-tester).
 missing_debs=()
-for deb in chromium chromium-driver; do
+for deb in chromium chromium-driver gcc-avr avr-libc binutils-avr clang make libelf-dev zlib1g-dev libzstd-dev pkg-config; do
   dpkg-query -W -f='${Status}' "$deb" 2>/dev/null | grep -q 'install ok installed' || missing_debs+=("$deb")
 done
 if [ ${#missing_debs[@]} -gt 0 ]; then
@@ -57,6 +60,17 @@ fi
 if [ ! -d "$(rustup run "$NIGHTLY" rustc --print sysroot)/lib/rustlib/src/rust/library/core" ]; then
   say "adding rust-src to $NIGHTLY (for the AVR build)"
   rustup component add rust-src --toolchain "$NIGHTLY"
+fi
+# The firmware's own pin (firmware/rust-toolchain.toml: the same nightly,
+# with rust-src, rustfmt and clippy); rustup reads the file in that folder.
+if ! grep -q "channel = \"$NIGHTLY\"" firmware/rust-toolchain.toml; then
+  echo "setup: firmware/rust-toolchain.toml must name $NIGHTLY (rust-nightly.txt)" >&2
+  exit 1
+fi
+if ! (cd firmware && rustup component list --installed 2>/dev/null | grep -q '^clippy') \
+  || [ ! -d "$(rustup run "$NIGHTLY" rustc --print sysroot)/lib/rustlib/src/rust/library/core" ]; then
+  say "installing the firmware's toolchain components (rustup toolchain install in firmware/)"
+  (cd firmware && rustup toolchain install)
 fi
 if [ "$(cargo fuzz --version 2>/dev/null)" != "cargo-fuzz 0.13.2" ]; then
   say "installing cargo-fuzz 0.13.2 (about 3 minutes)"

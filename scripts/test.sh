@@ -21,20 +21,26 @@ cargo clippy -p jointlab-app --target wasm32-unknown-unknown --all-targets --loc
 step "native tests (cargo test --workspace)"
 cargo test --workspace --locked
 
-step "firmware drivers on the host (embedded-hal-mock)"
-cargo fmt --manifest-path firmware/Cargo.toml --all -- --check
-cargo clippy --manifest-path firmware/Cargo.toml --all-targets --locked -- -D warnings
-cargo test --manifest-path firmware/Cargo.toml --locked
-
 step "the protocol crate builds without std (and without an allocator, as the firmware needs it), and fusion without std"
 cargo build -p jointlab-protocol --no-default-features --target wasm32-unknown-unknown --locked --quiet
 cargo build -p jointlab-protocol --no-default-features --features alloc --target wasm32-unknown-unknown --locked --quiet
 cargo build -p jointlab-fusion --locked --quiet
 
-step "the protocol's firmware subset builds for the ATmega328P (avr-none, build-std core, pinned nightly)"
-cargo +"$(cat rust-nightly.txt)" build -p jointlab-protocol --no-default-features --release --quiet \
-  --target avr-none -Zbuild-std=core --target-dir target/avr \
-  --config 'target.avr-none.rustflags=["-C", "target-cpu=atmega328p"]'
+step "firmware: the ATmega328P binaries (avr-none, build-std core, the pinned nightly in firmware/rust-toolchain.toml)"
+firmware_started=$SECONDS
+(
+  cd firmware/avr
+  cargo fmt --all -- --check
+  cargo clippy --release --locked --quiet -- -D warnings
+  cargo build --release --locked --quiet
+  avr-size target/avr-none/release/sensor.elf target/avr-none/release/dongle.elf
+)
+
+step "firmware: drivers and logic on the host, then the unmodified ELF files in simavr (avr-tester)"
+cargo fmt --manifest-path firmware/Cargo.toml --all -- --check
+cargo clippy --manifest-path firmware/Cargo.toml --all-targets --locked -- -D warnings
+cargo test --manifest-path firmware/Cargo.toml --locked
+echo "firmware steps: $((SECONDS - firmware_started)) s"
 
 step "browser unit tests (wasm-bindgen-test in headless Chromium)"
 cargo test -p jointlab-app --target wasm32-unknown-unknown --locked

@@ -9,6 +9,7 @@ use jointlab_fusion::thesis::streaming::{StreamSample, ThesisStream};
 use jointlab_fusion::thesis::ThesisParams;
 use jointlab_fusion::{AngleSample, Roles};
 use jointlab_protocol::clock::ClockFitter;
+use jointlab_protocol::report::DongleReport;
 use jointlab_protocol::{
     ClockFit, Decoded, LineDecoder, MalformedCounts, Packet, Scale, SensorId, StreamTracker,
 };
@@ -84,6 +85,8 @@ pub struct LiveSnapshot {
     pub latest: Option<AngleSample>,
     pub malformed: MalformedCounts,
     pub ignored_packets: u64,
+    /// The newest counter line of the project's own dongle, if it sends them.
+    pub dongle: Option<DongleReport>,
     /// (time s, flexion deg) over the last [`WINDOW_S`].
     pub flexion: Vec<(f64, f64)>,
     /// Per pair member, (time s, own angle deg): hand then forearm.
@@ -338,6 +341,7 @@ impl LiveSession {
             latest: self.latest,
             malformed: *self.decoder.malformed(),
             ignored_packets: self.ignored_packets,
+            dongle: self.decoder.dongle_report(),
             flexion: self.flexion.iter().copied().collect(),
             own_angles: [
                 self.own_angles[0].iter().copied().collect(),
@@ -372,6 +376,23 @@ mod tests {
 
     fn id(n: u8) -> SensorId {
         SensorId::from_number(n).unwrap()
+    }
+
+    #[test]
+    fn the_dongles_report_line_reaches_the_snapshot_and_is_not_malformed() {
+        let mut session = LiveSession::new();
+        session.feed(b"dongle,received=120,corrupted=1,dropped=4\r\n", 0.0);
+        let snap = session.snapshot(1.0);
+        assert_eq!(
+            snap.dongle,
+            Some(DongleReport {
+                received: 120,
+                corrupted: 1,
+                dropped: 4
+            })
+        );
+        assert_eq!(snap.malformed.total(), 0);
+        assert!(snap.sensors.is_empty());
     }
 
     #[test]

@@ -12,6 +12,7 @@ pub fn LivePage() -> impl IntoView {
     let snapshot = controller.snapshot;
     let latest = move || snapshot.with(|s| s.latest);
     let malformed = move || snapshot.with(|s| s.malformed.total());
+    let dongle = move || snapshot.with(|s| s.dongle);
     view! {
         <section class="panel" data-testid="page-live">
             <h2>"Live"</h2>
@@ -51,6 +52,12 @@ pub fn LivePage() -> impl IntoView {
             <SensorPanel controller />
             <p class="muted" data-testid="malformed-count" data-wasm-memory-bytes=move || { snapshot.track(); wasm_memory_bytes() }>
                 {move || format!("Malformed lines skipped: {}", malformed())}
+            </p>
+            <p class="muted" data-testid="dongle-report" hidden=move || dongle().is_none()>
+                {move || dongle().map(|d| format!(
+                    "Receiver: {} packets received, {} corrupted, {} dropped on the radio link",
+                    d.received, d.corrupted, d.dropped
+                ))}
             </p>
         </section>
     }

@@ -72,6 +72,22 @@ test('a replayed dongle stream: states, angle agreeing with the command line, un
   await page.close();
 });
 
+test("the project's dongle's counter line shows under the sensors, not as malformed", async () => {
+  const lines = [
+    [0, '11,100,0,0,16384,0,0,0,0,0,0\r\n'],
+    [10, '12,100,0,0,16384,0,0,0,0,0,0\r\n'],
+    [20, 'dongle,received=41,corrupted=2,dropped=3\r\n'],
+  ];
+  const page = await pageWithFakeSerial(app.context, lines);
+  await page.goto(app.server.url);
+  await page.getByTestId('connect').click();
+  const report = page.getByTestId('dongle-report');
+  await report.waitFor({ state: 'visible', timeout: 5000 });
+  assert.equal(await report.textContent(), 'Receiver: 41 packets received, 2 corrupted, 3 dropped on the radio link');
+  assert.match(await page.getByTestId('malformed-count').textContent(), /skipped: 0$/);
+  await page.close();
+});
+
 test('without Web Serial the app says which browsers have it, and the demo still works', async () => {
   const page = await app.context.newPage();
   await page.addInitScript(() => {

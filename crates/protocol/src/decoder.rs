@@ -9,6 +9,7 @@
 use crate::line::parse_line;
 use crate::malformed::{Malformed, MalformedCounts};
 use crate::packet::Packet;
+use crate::report::{self, DongleReport};
 
 /// The longest line kept; a v2 line is at most 104 bytes.
 pub const MAX_LINE_BYTES: usize = 160;
@@ -18,6 +19,8 @@ pub const MAX_LINE_BYTES: usize = 160;
 pub enum Decoded {
     Packet(Packet),
     Malformed(Malformed),
+    /// The project's dongle's counters (see [`crate::report`]).
+    Report(DongleReport),
 }
 
 /// Splits a byte stream into lines and parses each one.
@@ -29,6 +32,7 @@ pub struct LineDecoder {
     discarding: bool,
     packets: u64,
     malformed: MalformedCounts,
+    last_report: Option<DongleReport>,
 }
 
 impl Default for LineDecoder {
@@ -45,6 +49,7 @@ impl LineDecoder {
             discarding: false,
             packets: 0,
             malformed: MalformedCounts::new(),
+            last_report: None,
         }
     }
 
@@ -91,6 +96,11 @@ impl LineDecoder {
         self.packets
     }
 
+    /// The newest counter line of the project's dongle, if one came.
+    pub fn dongle_report(&self) -> Option<DongleReport> {
+        self.last_report
+    }
+
     /// Rejected lines so far, by reason.
     pub fn malformed(&self) -> &MalformedCounts {
         &self.malformed
@@ -117,6 +127,14 @@ impl LineDecoder {
         }
         if line.is_empty() || line == b"\r" {
             return;
+        }
+        let text = line.strip_suffix(b"\r").unwrap_or(line);
+        if text.starts_with(report::PREFIX) {
+            if let Some(report) = DongleReport::parse(text) {
+                self.last_report = Some(report);
+                on_line(Decoded::Report(report));
+                return;
+            }
         }
         match parse_line(line) {
             Ok(packet) => {
@@ -148,6 +166,26 @@ mod tests {
             decoder.feed(chunk, |d| out.push(d));
         }
         (out, decoder)
+    }
+
+    #[test]
+    fn dongle_reports_are_neither_packets_nor_malformed() {
+        let (out, decoder) = decode_all(&[
+            LINE,
+            b"dongle,received=1,corrupted=0,dropped=0\r\n",
+            b"dongle,received=9,corrupted=2,dropped=3\r\n",
+            b"dongle,received=x\r\n",
+        ]);
+        assert!(matches!(out[0], Decoded::Packet(_)));
+        let expected = DongleReport {
+            received: 9,
+            corrupted: 2,
+            dropped: 3,
+        };
+        assert_eq!(out[2], Decoded::Report(expected));
+        assert!(matches!(out[3], Decoded::Malformed(_)));
+        assert_eq!(decoder.dongle_report(), Some(expected));
+        assert_eq!((decoder.packets(), decoder.malformed().total()), (1, 1));
     }
 
     #[test]

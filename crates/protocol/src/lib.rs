@@ -9,13 +9,14 @@
 //! | [`decoder`] | [`LineDecoder`]: bytes split anywhere in, packets out, malformed input counted |
 //! | [`malformed`] | why a line was rejected, and the counts by reason |
 //! | [`radio`] | the binary v2 radio packet of the project's own firmware |
+//! | [`report`] | the counter line of the project's own dongle (received, corrupted, dropped) |
 //! | [`stream`] | [`StreamTracker`]: timestamp unwrap, loss, bursts, duplicates, rate, jitter |
 //! | [`clock`] | [`ClockFit`]: one sensor's clock mapped onto the host's time base |
 //! | [`recording`] | the Recording CSV of `contracts.md` section 2, reader and writer |
 //! | [`summary`] | per-sensor statistics of a whole recording |
 //!
 //! Features: with none, `no_std` and no allocator, the part the firmware
-//! shares (packet, lines, radio packet, malformed reasons); `alloc` adds
+//! shares (packet, lines, radio packet, dongle report, malformed reasons); `alloc` adds
 //! the decoder, stream statistics, clock fit and the Recording CSV; `std`
 //! (default) adds the file adapters.
 #![cfg_attr(not(feature = "std"), no_std)]
@@ -27,6 +28,7 @@ pub mod line;
 pub mod malformed;
 pub mod packet;
 pub mod radio;
+pub mod report;
 
 #[cfg(feature = "alloc")]
 pub mod clock;

@@ -19,13 +19,20 @@ use crate::line::BATTERY_UNKNOWN;
 use crate::packet::{Packet, SensorId, Status};
 use crc::{Crc, CRC_16_IBM_3740};
 
+/// On the ATmega328P, constant tables live in its 2 KB of RAM, so the
+/// firmware computes the CRC bit by bit; elsewhere a 512-byte table is cheap.
+#[cfg(target_arch = "avr")]
+type CrcTable = crc::NoTable;
+#[cfg(not(target_arch = "avr"))]
+type CrcTable = crc::Table<1>;
+
 /// First byte of every v2 radio packet.
 pub const MAGIC: u8 = 0xA2;
 /// Encoded size in bytes.
 pub const LEN: usize = 28;
 
 /// CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF): cheap on an 8-bit MCU.
-const CRC16: Crc<u16> = Crc::<u16>::new(&CRC_16_IBM_3740);
+const CRC16: Crc<u16, CrcTable> = Crc::<u16, CrcTable>::new(&CRC_16_IBM_3740);
 
 /// Why bytes are not a v2 radio packet.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

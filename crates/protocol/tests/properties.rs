@@ -83,7 +83,7 @@ proptest! {
         }
         let decoded: Vec<Packet> = decode_in_chunks(text.as_bytes(), &[7, 100, 1000])
             .into_iter()
-            .filter_map(|d| match d { Decoded::Packet(p) => Some(p), Decoded::Malformed(_) => None })
+            .filter_map(|d| match d { Decoded::Packet(p) => Some(p), Decoded::Malformed(_) | Decoded::Report(_) => None })
             .collect();
         prop_assert_eq!(decoded, packets);
     }

@@ -153,10 +153,7 @@ impl<I2C: I2c> Mpu9150<I2C> {
         if config.dlpf > 6 {
             return Err(Error::InvalidConfig);
         }
-        let id = self.read_register(reg::WHO_AM_I)?;
-        if id != reg::WHO_AM_I_VALUE {
-            return Err(Error::WrongIdentity(id));
-        }
+        self.identity()?;
         self.write_register(reg::PWR_MGMT_1, reg::DEVICE_RESET)?;
         delay.delay_ms(100);
         self.write_register(reg::PWR_MGMT_1, reg::CLOCK_PLL_X)?;
@@ -169,6 +166,16 @@ impl<I2C: I2c> Mpu9150<I2C> {
         let wia = self.read_mag_register(reg::MAG_WIA)?;
         if wia != reg::MAG_WIA_VALUE {
             return Err(Error::MagnetometerIdentity(wia));
+        }
+        Ok(())
+    }
+
+    /// Reads `WHO_AM_I`: a cheap check that the chip is there and answers
+    /// (the sensor probes a failed IMU with it before a full set-up).
+    pub fn identity(&mut self) -> Result<(), Error<I2C::Error>> {
+        let id = self.read_register(reg::WHO_AM_I)?;
+        if id != reg::WHO_AM_I_VALUE {
+            return Err(Error::WrongIdentity(id));
         }
         Ok(())
     }
