@@ -1,10 +1,28 @@
 #!/usr/bin/env bash
 # The project's speed and accuracy benchmarks (not part of scripts/test.sh).
 #   scripts/bench.sh            all of them
+#   scripts/bench.sh peers      the accuracy table with the open peers (VQF,
+#                               qmt), and the VQF golden vectors regenerated
 # Figures go to standard output; the README quotes them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/env.sh
+
+if [ "${1:-}" = peers ]; then
+  python=.venv-peers/bin/python
+  echo "== VQF golden vectors (crates/fusion/tests/golden), from the reference"
+  golden=crates/fusion/tests/golden
+  work=$(mktemp -d)
+  "$python" bench/peers/golden.py ../shared/data/real/song-pitch_slow.rec.csv.gz "$golden/vqf-song-pitch.csv" 1500
+  cargo run --release --quiet -p jointlab-cli -- simulate --scenario pan-tilt-250ms --seed 1 --duration 30 -o "$work" >/dev/null
+  # The simulated units' gyroscope offsets (2.6 deg/s) exceed VQF's default 2 deg/s clip.
+  "$python" bench/peers/golden.py "$work/pan-tilt-250ms.rec.csv" "$golden/vqf-pan-tilt.csv" 1500 biasClip=10
+  gzip -9 -f "$golden"/vqf-*.csv
+  rm -rf "$work"
+  echo "== accuracy with the peers (jointlab bench accuracy --peers)"
+  cargo run --release --quiet -p jointlab-cli -- bench accuracy --peers "$python"
+  exit 0
+fi
 
 echo "== accuracy (jointlab bench accuracy)"
 cargo run --release --quiet -p jointlab-cli -- bench accuracy

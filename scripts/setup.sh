@@ -83,5 +83,18 @@ if [ ! -f node_modules/.package-lock.json ] || [ package-lock.json -nt node_modu
   npm ci --no-audit --no-fund --loglevel=error
 fi
 
+# The open peers for `scripts/bench.sh peers` (never used by the tests): the
+# VQF reference and the qmt toolbox from PyPI, in their own virtualenv.
+if [ ! -x .venv-peers/bin/python ] || [ bench/peers/requirements.txt -nt .venv-peers/installed ]; then
+  say "installing the benchmark peers (vqf, qmt) into .venv-peers (about a minute)"
+  # Only the benchmark needs them: a failure here warns, it does not stop the tests.
+  if python3 -m venv .venv-peers \
+    && .venv-peers/bin/pip install --quiet --disable-pip-version-check -r bench/peers/requirements.txt; then
+    touch .venv-peers/installed
+  else
+    echo "setup: warning: the benchmark peers did not install; scripts/bench.sh peers needs them" >&2
+  fi
+fi
+
 # Trunk runs cargo offline, so every crate must already be in the cache.
 cargo fetch --locked --quiet

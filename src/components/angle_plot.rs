@@ -1,6 +1,7 @@
 //! The live plot: the wrist flexion and each sensor's own angle over the
 //! last seconds, drawn with plotters on a canvas.
 
+use super::plot_frame::{self, Frame, PlotArea};
 use crate::live::LiveSnapshot;
 use leptos::html::Canvas;
 use leptos::prelude::*;
@@ -21,6 +22,8 @@ pub fn AnglePlot(snapshot: RwSignal<LiveSnapshot>) -> impl IntoView {
 
 /// (time s, angle deg).
 type Point = (f64, f64);
+/// A series to draw: its points, colour and legend label.
+type Series<'a> = (&'a [Point], (u8, u8, u8), &'static str);
 
 fn draw(canvas: &web_sys::HtmlCanvasElement, s: &LiveSnapshot) {
     let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) else {
@@ -36,41 +39,45 @@ fn draw(canvas: &web_sys::HtmlCanvasElement, s: &LiveSnapshot) {
         .fold((-90.0f64, 90.0f64), |(lo, hi), p| {
             (lo.min(p.1), hi.max(p.1))
         });
+    let (x, y) = ((end - 20.0)..end, (lo - 5.0)..(hi + 5.0));
     let Ok(mut chart) = ChartBuilder::on(&root)
         .margin(8)
         .x_label_area_size(28)
         .y_label_area_size(44)
-        .build_cartesian_2d((end - 20.0)..end, (lo - 5.0)..(hi + 5.0))
+        .build_cartesian_2d(x.clone(), y.clone())
     else {
         return;
     };
-    let _ = chart
-        .configure_mesh()
-        // No minor grid: a hundred fewer canvas lines per redraw, at 10 Hz.
-        .max_light_lines(1)
-        .x_desc("time (s)")
-        .y_desc("degrees")
-        .draw();
-    let series: [(&[Point], RGBColor, &str); 3] = [
-        (&s.own_angles[0], RGBColor(150, 150, 150), "hand sensor"),
-        (&s.own_angles[1], RGBColor(200, 120, 40), "forearm sensor"),
-        (&s.flexion, RGBColor(11, 92, 173), "flexion"),
+    let Some(ctx) = plot_frame::context(canvas) else {
+        return;
+    };
+    let area = PlotArea::from_pixels(chart.plotting_area().get_pixel_range(), x, y);
+    let frame = Frame {
+        x_desc: "time (s)",
+        y_desc: "degrees",
+        x_ticks: 10,
+        y_ticks: 6,
+        x_grid: true,
+    };
+    plot_frame::draw_grid(&ctx, &area, &frame);
+    let series: [Series; 3] = [
+        (&s.own_angles[0], (150, 150, 150), "hand sensor"),
+        (&s.own_angles[1], (200, 120, 40), "forearm sensor"),
+        (&s.flexion, (11, 92, 173), "flexion"),
     ];
-    for (points, colour, label) in series {
-        if let Ok(drawn) =
-            chart.draw_series(LineSeries::new(decimated(points), colour.stroke_width(2)))
-        {
-            drawn
-                .label(label)
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], colour));
-        }
+    for (points, (r, g, b), _) in series {
+        let _ = chart.draw_series(LineSeries::new(
+            decimated(points),
+            RGBColor(r, g, b).stroke_width(2),
+        ));
     }
-    let _ = chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw();
     let _ = root.present();
+    plot_frame::draw_axes(&ctx, &area, &frame);
+    let legend: Vec<_> = series
+        .iter()
+        .map(|(_, colour, label)| (*label, *colour))
+        .collect();
+    plot_frame::draw_legend(&ctx, &area, &legend);
 }
 
 /// At most [`MAX_POINTS`] points of a series, evenly picked (the last kept):

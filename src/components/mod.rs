@@ -5,6 +5,7 @@ pub mod angle_plot;
 pub mod nav;
 pub mod patient_form;
 pub mod patient_select;
+pub mod plot_frame;
 pub mod recording_bar;
 pub mod sensor_panel;
 pub mod trace_plot;

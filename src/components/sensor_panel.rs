@@ -98,26 +98,37 @@ fn IntervalPlot(id: SensorId, controller: LiveController) -> impl IntoView {
             let root = backend.into_drawing_area();
             let _ = root.fill(&WHITE);
             let top = view.intervals_s.iter().copied().fold(0.03f64, f64::max) * 1.1;
+            let count = view.intervals_s.len().max(1);
             let Ok(mut chart) = ChartBuilder::on(&root)
                 .margin(4)
                 .x_label_area_size(16)
                 .y_label_area_size(40)
-                .build_cartesian_2d(0..view.intervals_s.len().max(1), 0.0..top)
+                .build_cartesian_2d(0..count, 0.0..top)
             else {
                 return;
             };
-            let _ = chart
-                .configure_mesh()
-                .disable_x_mesh()
-                .max_light_lines(1)
-                .y_labels(3)
-                .x_labels(3)
-                .draw();
+            let Some(ctx) = super::plot_frame::context(&canvas) else {
+                return;
+            };
+            let area = super::plot_frame::PlotArea::from_pixels(
+                chart.plotting_area().get_pixel_range(),
+                0.0..count as f64,
+                0.0..top,
+            );
+            let frame = super::plot_frame::Frame {
+                x_desc: "",
+                y_desc: "",
+                x_ticks: 3,
+                y_ticks: 3,
+                x_grid: false,
+            };
+            super::plot_frame::draw_grid(&ctx, &area, &frame);
             let _ = chart.draw_series(LineSeries::new(
                 view.intervals_s.iter().copied().enumerate(),
                 RGBColor(11, 92, 173),
             ));
             let _ = root.present();
+            super::plot_frame::draw_axes(&ctx, &area, &frame);
         });
         refreshes
     });

@@ -1,6 +1,7 @@
 //! A plot of named traces over a time window, with marker lines: the trial
 //! view, its difference plot and the trial comparison all draw with it.
 
+use super::plot_frame::{self, Frame, PlotArea};
 use leptos::html::Canvas;
 use leptos::prelude::*;
 use plotters::prelude::*;
@@ -74,19 +75,27 @@ fn draw(canvas: &web_sys::HtmlCanvasElement, d: &PlotData) {
         (-1.0, 1.0)
     };
     let pad = (hi - lo) * 0.05;
+    let (x, y) = (from..to, (lo - pad)..(hi + pad));
     let Ok(mut chart) = ChartBuilder::on(&root)
         .margin(8)
         .x_label_area_size(28)
         .y_label_area_size(48)
-        .build_cartesian_2d(from..to, (lo - pad)..(hi + pad))
+        .build_cartesian_2d(x.clone(), y.clone())
     else {
         return;
     };
-    let _ = chart
-        .configure_mesh()
-        .x_desc("time (s)")
-        .y_desc(d.y_label.as_str())
-        .draw();
+    let Some(ctx) = plot_frame::context(canvas) else {
+        return;
+    };
+    let area = PlotArea::from_pixels(chart.plotting_area().get_pixel_range(), x, y);
+    let frame = Frame {
+        x_desc: "time (s)",
+        y_desc: d.y_label.as_str(),
+        x_ticks: 10,
+        y_ticks: 6,
+        x_grid: true,
+    };
+    plot_frame::draw_grid(&ctx, &area, &frame);
     for &m in d.markers.iter().filter(|&&m| m >= from && m <= to) {
         let _ = chart.draw_series(LineSeries::new(
             [(m, lo - pad), (m, hi + pad)],
@@ -97,19 +106,17 @@ fn draw(canvas: &web_sys::HtmlCanvasElement, d: &PlotData) {
         let points: Vec<(f64, f64)> = t.points.iter().filter(visible).copied().collect();
         let step = points.len().div_ceil(MAX_POINTS).max(1);
         let colour = RGBColor(t.colour.0, t.colour.1, t.colour.2);
-        if let Ok(drawn) = chart.draw_series(LineSeries::new(
+        let _ = chart.draw_series(LineSeries::new(
             points.into_iter().step_by(step),
             colour.stroke_width(2),
-        )) {
-            drawn.label(t.label.clone()).legend(move |(x, y)| {
-                PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2))
-            });
-        }
+        ));
     }
-    let _ = chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw();
     let _ = root.present();
+    plot_frame::draw_axes(&ctx, &area, &frame);
+    let legend: Vec<_> = d
+        .traces
+        .iter()
+        .map(|t| (t.label.as_str(), t.colour))
+        .collect();
+    plot_frame::draw_legend(&ctx, &area, &legend);
 }

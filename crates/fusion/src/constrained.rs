@@ -19,12 +19,32 @@ use crate::angles::{decompose, Unwrapper};
 use crate::input::{SensorSeries, TwoSensorInput};
 use crate::orientation::{OrientationEstimator, OrientationParams};
 use crate::output::{AngleSample, AngleSeries};
+use crate::vqf::{Vqf, VqfParams};
 use alloc::vec::Vec;
 use glam::DQuat;
 
+/// Which per-sensor orientation estimator feeds the constraint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SensorEstimator {
+    /// The project's first estimator ([`crate::orientation`]).
+    Own(OrientationParams),
+    /// VQF ([`crate::vqf`]), checked against the reference.
+    Vqf(VqfParams),
+}
+
+/// VQF's settings for the MPU-9150: its gyroscope offsets reach several
+/// deg/s, beyond the reference's 2 deg/s bias clip, which would keep rest
+/// from ever being detected.
+pub fn vqf_params_for_mpu9150() -> VqfParams {
+    VqfParams {
+        bias_clip_dps: 6.0,
+        ..VqfParams::default()
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ConstrainedParams {
-    pub orientation: OrientationParams,
+    pub estimator: SensorEstimator,
     /// How fast the heading offset follows the constraint, s.
     pub heading_tau_s: f64,
 }
@@ -32,14 +52,62 @@ pub struct ConstrainedParams {
 impl Default for ConstrainedParams {
     fn default() -> Self {
         Self {
-            orientation: OrientationParams::default(),
+            estimator: SensorEstimator::Own(OrientationParams::default()),
             heading_tau_s: 1.0,
         }
     }
 }
 
-/// Orientations of one sensor's samples.
+/// Orientations of one sensor's samples, by the chosen estimator.
 fn orientations(
+    series: &SensorSeries,
+    estimator: &SensorEstimator,
+    saturation_dps: f64,
+) -> Vec<DQuat> {
+    match estimator {
+        SensorEstimator::Own(params) => own_orientations(series, params, saturation_dps),
+        SensorEstimator::Vqf(params) => vqf_orientations(series, params),
+    }
+}
+
+/// VQF at the series' median sampling time; each gyroscope step over its
+/// own interval, so gaps and jitter integrate as they happened.
+fn vqf_orientations(series: &SensorSeries, params: &VqfParams) -> Vec<DQuat> {
+    const G_M_S2: f64 = 9.80665;
+    let ts_s = median_interval_s(&series.timestamp_ms).unwrap_or(0.01);
+    let mut vqf = Vqf::new(*params, ts_s);
+    let mut previous_ms = None;
+    (0..series.len())
+        .map(|k| {
+            let t = series.timestamp_ms[k] as f64;
+            let dt_s = previous_ms.map_or(0.0, |p: f64| ((t - p) / 1000.0).clamp(0.0, 0.5));
+            previous_ms = Some(t);
+            let gyr = glam::DVec3::from_array(series.gyro_dps[k]) * (core::f64::consts::PI / 180.0);
+            let acc = glam::DVec3::from_array(series.accel_g[k]) * G_M_S2;
+            vqf.update_gyr(gyr, dt_s);
+            vqf.update_acc(acc);
+            vqf.quat_6d()
+        })
+        .collect()
+}
+
+/// The median of positive sample intervals, s.
+fn median_interval_s(timestamps_ms: &[i64]) -> Option<f64> {
+    let mut intervals: Vec<i64> = timestamps_ms
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|&d| d > 0)
+        .collect();
+    if intervals.is_empty() {
+        return None;
+    }
+    let mid = intervals.len() / 2;
+    let (_, median, _) = intervals.select_nth_unstable(mid);
+    Some(*median as f64 / 1000.0)
+}
+
+/// Orientations from the project's first estimator.
+fn own_orientations(
     series: &SensorSeries,
     params: &OrientationParams,
     saturation_dps: f64,
@@ -105,8 +173,8 @@ pub fn run(input: &TwoSensorInput, params: &ConstrainedParams) -> AngleSeries {
         return AngleSeries::default();
     }
     let saturation_dps = 32767.0 / input.scale.gyro_lsb_per_dps * 0.999;
-    let hand_q = orientations(&input.hand, &params.orientation, saturation_dps);
-    let forearm_q = orientations(&input.forearm, &params.orientation, saturation_dps);
+    let hand_q = orientations(&input.hand, &params.estimator, saturation_dps);
+    let forearm_q = orientations(&input.forearm, &params.estimator, saturation_dps);
     let forearm_q = forearm_at(
         &input.hand.aligned_ms,
         &input.forearm.aligned_ms,

@@ -28,6 +28,7 @@ pub mod method;
 pub mod orientation;
 pub mod output;
 pub mod thesis;
+pub mod vqf;
 
 pub use input::{Roles, SensorSeries, TwoSensorInput};
 pub use method::{Calibration, Method};

@@ -1,6 +1,6 @@
 //! The methods offered by name (`jointlab angles --method NAME`).
 
-use crate::constrained::{self, ConstrainedParams};
+use crate::constrained::{self, ConstrainedParams, SensorEstimator};
 use crate::input::TwoSensorInput;
 use crate::output::AngleSeries;
 use crate::thesis::{self, ThesisParams};
@@ -23,18 +23,26 @@ pub enum Method {
     /// Per-sensor quaternion orientations and the wrist's 2-DoF constraint
     /// for the relative heading (work in progress towards fusion (2)).
     Constrained,
+    /// The constrained method on VQF orientations.
+    ConstrainedVqf,
     /// The project's most accurate method. Until the constrained method
     /// beats the thesis's on every scenario, that is the thesis's algorithm.
     Best,
 }
 
 impl Method {
-    pub const ALL: [Method; 3] = [Method::Thesis, Method::Constrained, Method::Best];
+    pub const ALL: [Method; 4] = [
+        Method::Thesis,
+        Method::Constrained,
+        Method::ConstrainedVqf,
+        Method::Best,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
             Method::Thesis => "thesis",
             Method::Constrained => "constrained",
+            Method::ConstrainedVqf => "constrained-vqf",
             Method::Best => "best",
         }
     }
@@ -57,8 +65,15 @@ impl Method {
         };
         match self {
             Method::Thesis | Method::Best => thesis::run(input, &params),
-            Method::Constrained => {
-                let mut series = constrained::run(input, &ConstrainedParams::default());
+            Method::Constrained | Method::ConstrainedVqf => {
+                let params = match self {
+                    Method::ConstrainedVqf => ConstrainedParams {
+                        estimator: SensorEstimator::Vqf(constrained::vqf_params_for_mpu9150()),
+                        ..ConstrainedParams::default()
+                    },
+                    _ => ConstrainedParams::default(),
+                };
+                let mut series = constrained::run(input, &params);
                 for s in &mut series.samples {
                     s.flexion_deg -= calibration.table_offset_deg + calibration.zero_offset_deg;
                 }

@@ -3,11 +3,12 @@
 //! scenarios, and the real recordings with an encoder gold standard (when
 //! the folder is present), and prints one table: method by scenario.
 
+use super::peers;
 use crate::input::read_recording;
 use anyhow::{Context, Result};
 use flate2::read::MultiGzDecoder;
 use jointlab_fusion::evaluate::{score, Scores, TruthSample};
-use jointlab_fusion::{Calibration, Method, Roles, TwoSensorInput};
+use jointlab_fusion::{AngleSample, Calibration, Method, Roles, TwoSensorInput};
 use jointlab_protocol::recording::Recording;
 use jointlab_sim::{Scenario, Simulator};
 use std::io::Read;
@@ -24,6 +25,12 @@ pub struct Args {
     /// Also print every plateau reading (the thesis's step tables).
     #[arg(long)]
     detail: bool,
+    /// Also run the open peers (VQF, qmt) with this Python (scripts/bench.sh peers passes .venv-peers/bin/python).
+    #[arg(long)]
+    peers: Option<PathBuf>,
+    /// The peers' harness.
+    #[arg(long, default_value = "bench/peers/peers.py")]
+    peers_script: PathBuf,
 }
 
 /// The scenarios scored, with the shortest still stretch that counts as a plateau (s).
@@ -106,23 +113,46 @@ pub fn run(args: &Args) -> Result<()> {
                 },
             ),
             (Method::Constrained, Calibration::default()),
+            (Method::ConstrainedVqf, Calibration::default()),
             (Method::Best, Calibration::default()),
         ];
         for (method, calibration) in runs {
             let series = method.run_calibrated(&input, &calibration);
             let s = score(&series.samples, &trial.truth, trial.min_plateau_s);
-            print_row(&trial.name, method, &s);
+            print_row(&trial.name, method.name(), &s);
             if args.detail {
                 for p in &s.plateaus {
                     println!("|  | plateau {:.1}-{:.1} s | set {:.2} | read {:.2} | err {:+.2} | | | | |", p.start_s, p.end_s, p.set_deg, p.reading_deg, p.reading_deg - p.set_deg);
                 }
             }
         }
+        if let Some(python) = &args.peers {
+            for peer in peers::run(python, &args.peers_script, &input)? {
+                let mut s = score(&peer.samples, &trial.truth, trial.min_plateau_s);
+                let mut label = format!("peer {}", peer.name);
+                if peer.sign_free {
+                    let flipped: Vec<_> = peer
+                        .samples
+                        .iter()
+                        .map(|a| AngleSample {
+                            flexion_deg: -a.flexion_deg,
+                            ..*a
+                        })
+                        .collect();
+                    let other = score(&flipped, &trial.truth, trial.min_plateau_s);
+                    if other.rmse_offset_free_deg < s.rmse_offset_free_deg {
+                        s = other;
+                    }
+                    label.push_str(" (sign and offset aside)");
+                }
+                print_row(&trial.name, &label, &s);
+            }
+        }
     }
     Ok(())
 }
 
-fn print_row(name: &str, method: Method, s: &Scores) {
+fn print_row(name: &str, method: &str, s: &Scores) {
     let plateau = |v: f64| {
         if s.plateaus.is_empty() {
             "-".to_owned()
@@ -131,8 +161,7 @@ fn print_row(name: &str, method: Method, s: &Scores) {
         }
     };
     println!(
-        "| {name} | {} | {:.2} | {:.2} | {:+.2} | {:.2} | {} | {} | {} |",
-        method.name(),
+        "| {name} | {method} | {:.2} | {:.2} | {:+.2} | {:.2} | {} | {} | {} |",
         s.rmse_deg,
         s.max_error_deg,
         s.median_offset_deg,

@@ -1,6 +1,7 @@
 //! `jointlab bench ...`: benchmarks that need no test harness.
 
 pub mod accuracy;
+pub mod peers;
 
 #[derive(clap::Subcommand)]
 pub enum Bench {
