@@ -81,14 +81,17 @@ fn IntervalPlot(id: SensorId, controller: LiveController) -> impl IntoView {
     let canvas = NodeRef::<Canvas>::new();
     let snapshot = controller.snapshot;
     // Redrawn on every 5th refresh (2 Hz): the intervals change slowly, and
-    // the main thread stays free for the stream.
+    // the main thread stays free for the stream. Each sensor on its own
+    // refresh of the five, so eight sensors' plots are not all drawn in one
+    // task: 2 x batch + sensor spreads ids 11 to 42 at most two to a refresh.
+    let phase = (2 * u32::from(id.batch) + u32::from(id.sensor)) % 5;
     Effect::new(move |refreshes: Option<u32>| {
         let refreshes = refreshes.map_or(0, |n| n.wrapping_add(1));
         let Some(canvas) = canvas.get() else {
             return refreshes;
         };
         snapshot.with(|s| {
-            if refreshes % 5 != 0 {
+            if refreshes % 5 != phase {
                 return;
             }
             let Some(view) = s.sensor(id) else { return };
