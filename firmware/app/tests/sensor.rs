@@ -194,3 +194,31 @@ fn with_no_dongle_in_range_the_ticks_go_on() {
     assert_eq!(RadioPacket::decode(&last).unwrap(), p);
     assert_eq!(p.status.unwrap().sequence, 10);
 }
+
+#[test]
+fn a_radio_that_fails_is_set_up_again_and_the_ticks_go_on() {
+    let mut r = rig();
+    r.sensor.start(&mut r.delay);
+    r.sensor.tick(0, None, &mut r.delay);
+    r.radio.borrow_mut().connected = false;
+    for k in 1..=5 {
+        r.sensor.tick(10 * k, None, &mut r.delay);
+    }
+    assert!(
+        r.sensor.counters().radio_errors >= 5,
+        "{:?}",
+        r.sensor.counters()
+    );
+    // Plugged back in with its power-on registers: configured again, sending again.
+    r.radio.borrow_mut().reconnect();
+    let p = r.sensor.tick(60, None, &mut r.delay);
+    let radio = r.radio.borrow();
+    assert_eq!(radio.register(0x05), 76, "the channel was set again");
+    let last = radio.sent.last().cloned().expect("sending again");
+    assert_eq!(RadioPacket::decode(&last).unwrap(), p);
+    assert_eq!(
+        p.status.unwrap().sequence,
+        6,
+        "the numbering went on through the fault"
+    );
+}

@@ -46,6 +46,8 @@ pub struct Nrf24Model {
     selected: bool,
     /// Whether a receiver acknowledges what is sent (false: out of range).
     pub receiver_in_range: bool,
+    /// False: the module is unplugged (MISO reads 0, nothing is taken).
+    pub connected: bool,
     /// Every payload that went on the air, in order.
     pub sent: Vec<Vec<u8>>,
     /// Every register write, in order: (register, bytes).
@@ -71,6 +73,7 @@ impl Default for Nrf24Model {
             reading: VecDeque::new(),
             selected: false,
             receiver_in_range: true,
+            connected: true,
             sent: Vec::new(),
             writes: Vec::new(),
             rx_overflows: 0,
@@ -115,6 +118,9 @@ impl Nrf24Model {
 
     /// CSN falls. Returns the byte shifted out with the first byte: STATUS.
     pub fn select(&mut self) -> u8 {
+        if !self.connected {
+            return 0;
+        }
         self.selected = true;
         self.command.clear();
         self.reading.clear();
@@ -123,6 +129,9 @@ impl Nrf24Model {
 
     /// One byte in; returns the byte the chip shifts out with the next one.
     pub fn clock(&mut self, byte: u8) -> u8 {
+        if !self.connected {
+            return 0;
+        }
         if !self.selected {
             return 0xFF;
         }
@@ -148,6 +157,9 @@ impl Nrf24Model {
 
     /// CSN rises: the command takes effect.
     pub fn deselect(&mut self) {
+        if !self.connected {
+            return;
+        }
         self.selected = false;
         let bytes = core::mem::take(&mut self.command);
         let Some((&command, data)) = bytes.split_first() else {
@@ -207,6 +219,9 @@ impl Nrf24Model {
 
     /// CE, the chip-enable pin.
     pub fn set_ce(&mut self, high: bool) {
+        if !self.connected {
+            return;
+        }
         self.ce = high;
         self.transmit_if_due();
     }
@@ -248,6 +263,18 @@ impl Nrf24Model {
         self.rx_fifo.push_back(payload.to_vec());
         self.registers[usize::from(STATUS)] |= RX_DR;
         true
+    }
+
+    /// Plugs the module back in: it powers up with its reset values, as a
+    /// real one does.
+    pub fn reconnect(&mut self) {
+        let sent = core::mem::take(&mut self.sent);
+        let writes = core::mem::take(&mut self.writes);
+        *self = Self {
+            sent,
+            writes,
+            ..Self::default()
+        };
     }
 
     /// Payloads waiting in the RX FIFO.
