@@ -75,6 +75,7 @@ fn SensorCard(id: SensorId, controller: LiveController) -> impl IntoView {
 /// figures 4.8 to 4.11: a flat line at 0.01 s, with spikes where packets were lost.
 #[component]
 fn IntervalPlot(id: SensorId, controller: LiveController) -> impl IntoView {
+    use super::plot_frame::{self, Frame, PlotArea};
     use leptos::html::Canvas;
     use plotters::prelude::*;
     use plotters_canvas::CanvasBackend;
@@ -110,28 +111,28 @@ fn IntervalPlot(id: SensorId, controller: LiveController) -> impl IntoView {
             else {
                 return;
             };
-            let Some(ctx) = super::plot_frame::context(&canvas) else {
+            let Some(ctx) = plot_frame::context(&canvas) else {
                 return;
             };
-            let area = super::plot_frame::PlotArea::from_pixels(
+            let area = PlotArea::from_pixels(
                 chart.plotting_area().get_pixel_range(),
                 0.0..count as f64,
                 0.0..top,
             );
-            let frame = super::plot_frame::Frame {
+            let frame = Frame {
                 x_desc: "",
                 y_desc: "",
                 x_ticks: 3,
                 y_ticks: 3,
                 x_grid: false,
             };
-            super::plot_frame::draw_grid(&ctx, &area, &frame);
+            plot_frame::draw_grid(&ctx, &area, &frame);
             let _ = chart.draw_series(LineSeries::new(
                 view.intervals_s.iter().copied().enumerate(),
                 RGBColor(11, 92, 173),
             ));
             let _ = root.present();
-            super::plot_frame::draw_axes(&ctx, &area, &frame);
+            plot_frame::draw_axes(&ctx, &area, &frame);
         });
         refreshes
     });

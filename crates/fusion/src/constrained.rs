@@ -19,7 +19,7 @@ use crate::angles::{decompose, Unwrapper};
 use crate::input::{SensorSeries, TwoSensorInput};
 use crate::orientation::{OrientationEstimator, OrientationParams};
 use crate::output::{AngleSample, AngleSeries};
-use crate::vqf::{Vqf, VqfParams};
+use crate::vqf::{Vqf, VqfParams, STANDARD_GRAVITY_M_S2};
 use alloc::vec::Vec;
 use glam::DQuat;
 
@@ -73,7 +73,6 @@ fn orientations(
 /// VQF at the series' median sampling time; each gyroscope step over its
 /// own interval, so gaps and jitter integrate as they happened.
 fn vqf_orientations(series: &SensorSeries, params: &VqfParams) -> Vec<DQuat> {
-    const G_M_S2: f64 = 9.80665;
     let ts_s = median_interval_s(&series.timestamp_ms).unwrap_or(0.01);
     let mut vqf = Vqf::new(*params, ts_s);
     let mut previous_ms = None;
@@ -83,7 +82,7 @@ fn vqf_orientations(series: &SensorSeries, params: &VqfParams) -> Vec<DQuat> {
             let dt_s = previous_ms.map_or(0.0, |p: f64| ((t - p) / 1000.0).clamp(0.0, 0.5));
             previous_ms = Some(t);
             let gyr = glam::DVec3::from_array(series.gyro_dps[k]) * (core::f64::consts::PI / 180.0);
-            let acc = glam::DVec3::from_array(series.accel_g[k]) * G_M_S2;
+            let acc = glam::DVec3::from_array(series.accel_g[k]) * STANDARD_GRAVITY_M_S2;
             vqf.update_gyr(gyr, dt_s);
             vqf.update_acc(acc);
             vqf.quat_6d()

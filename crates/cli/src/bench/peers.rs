@@ -8,12 +8,11 @@
 use anyhow::{bail, Context, Result};
 use glam::DQuat;
 use jointlab_fusion::angles::{decompose, Unwrapper};
+use jointlab_fusion::vqf::STANDARD_GRAVITY_M_S2;
 use jointlab_fusion::{AngleSample, TwoSensorInput};
 use std::fmt::Write as _;
 use std::path::Path;
 use std::process::Command;
-
-const G_M_S2: f64 = 9.80665;
 
 /// One peer's angles on one trial.
 pub struct PeerRun {
@@ -80,9 +79,9 @@ fn si_table(input: &TwoSensorInput) -> String {
             std::array::from_fn(|i| x[i] + (y[i] - x[i]) * w)
         };
         let hg = input.hand.gyro_dps[k].map(f64::to_radians);
-        let ha = input.hand.accel_g[k].map(|v| v * G_M_S2);
+        let ha = input.hand.accel_g[k].map(|v| v * STANDARD_GRAVITY_M_S2);
         let fg = lerp(f.gyro_dps[a], f.gyro_dps[b]).map(f64::to_radians);
-        let fa = lerp(f.accel_g[a], f.accel_g[b]).map(|v| v * G_M_S2);
+        let fa = lerp(f.accel_g[a], f.accel_g[b]).map(|v| v * STANDARD_GRAVITY_M_S2);
         let _ = write!(out, "{time_s:.6}");
         for v in hg.iter().chain(&ha).chain(&fg).chain(&fa) {
             let _ = write!(out, ",{v:.12e}");

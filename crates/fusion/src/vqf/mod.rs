@@ -29,6 +29,10 @@ use glam::{DMat3, DQuat, DVec3};
 
 const DEG: f64 = core::f64::consts::PI / 180.0;
 
+/// Standard gravity, m/s^2: VQF and its peers take accelerations in m/s^2,
+/// the recordings count in g.
+pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
+
 pub(crate) fn square(x: f64) -> f64 {
     x * x
 }
