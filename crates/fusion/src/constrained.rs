@@ -207,5 +207,8 @@ pub fn run(input: &TwoSensorInput, params: &ConstrainedParams) -> AngleSeries {
             }
         })
         .collect();
-    AngleSeries { samples }
+    AngleSeries {
+        samples,
+        quality: Vec::new(),
+    }
 }

@@ -112,7 +112,47 @@ pub struct SensorSeries {
     pub gyro_dps: Vec<[f64; 3]>,
 }
 
+/// One sample as a streaming method takes it, in units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StreamSample {
+    /// The sensor's own counter, unwrapped, ms (for the integration's time steps).
+    pub own_ms: f64,
+    /// The same instant on the common time base, ms (for pairing the sensors).
+    pub aligned_ms: f64,
+    /// Specific force, g.
+    pub accel_g: [f64; 3],
+    /// Angular rate, deg/s.
+    pub gyro_dps: [f64; 3],
+}
+
 impl SensorSeries {
+    /// Sample `k` as a streaming method takes it.
+    pub fn stream_sample(&self, k: usize) -> StreamSample {
+        StreamSample {
+            own_ms: self.timestamp_ms[k] as f64,
+            aligned_ms: self.aligned_ms[k],
+            accel_g: self.accel_g[k],
+            gyro_dps: self.gyro_dps[k],
+        }
+    }
+
+    /// The median of the positive intervals between samples, ms (`None`
+    /// with fewer than two samples).
+    pub fn median_interval_ms(&self) -> Option<f64> {
+        let mut intervals: Vec<i64> = self
+            .timestamp_ms
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .filter(|&d| d > 0)
+            .collect();
+        if intervals.is_empty() {
+            return None;
+        }
+        let mid = intervals.len() / 2;
+        let (_, median, _) = intervals.select_nth_unstable(mid);
+        Some(*median as f64)
+    }
+
     pub fn len(&self) -> usize {
         self.timestamp_ms.len()
     }

@@ -9,8 +9,8 @@
 //! | [`input`] | a recording's two sensor streams, converted to units, roles assigned, clocks aligned |
 //! | [`output`] | the angle series every method produces |
 //! | [`thesis`] | the thesis's chapter 5 algorithm, one step per file (`--method thesis`) |
-//! | [`orientation`] | a per-sensor 6-axis orientation estimator (gyro, earth-frame accelerometer, rest and bias) |
-//! | [`constrained`] | two orientations and the wrist's 2-DoF constraint (`--method constrained`) |
+//! | [`vqf`] | VQF, a per-sensor 6-axis orientation estimator, checked against the reference |
+//! | [`wrist`] | the best method: VQF per sensor, the wrist's 2-DoF constraint, quality flags; offline and streaming (`--method best`) |
 //! | [`angles`] | the contract's flexion/deviation decomposition and unwrapping |
 //! | [`calibration`] | the guided calibrations: six-face (per sensor), table and zero offsets (per pair) |
 //! | [`method`] | the method names the command line and the app offer |
@@ -29,7 +29,8 @@ pub mod orientation;
 pub mod output;
 pub mod thesis;
 pub mod vqf;
+pub mod wrist;
 
 pub use input::{Roles, SensorSeries, TwoSensorInput};
 pub use method::{Calibration, Method};
-pub use output::{AngleSample, AngleSeries};
+pub use output::{AngleSample, AngleSeries, Quality};

@@ -4,6 +4,7 @@ use crate::constrained::{self, ConstrainedParams, SensorEstimator};
 use crate::input::TwoSensorInput;
 use crate::output::AngleSeries;
 use crate::thesis::{self, ThesisParams};
+use crate::wrist::{self, WristParams};
 
 /// Offsets from the guided calibrations, in the contract's sign (the
 /// flexion the method reads in the calibration pose).
@@ -25,17 +26,19 @@ pub enum Method {
     Constrained,
     /// The constrained method on VQF orientations.
     ConstrainedVqf,
-    /// The project's most accurate method. Until the constrained method
-    /// beats the thesis's on every scenario, that is the thesis's algorithm.
+    /// The project's most accurate method: [`crate::wrist`], offline form.
     Best,
+    /// The same, causal: what the live view shows.
+    BestStreaming,
 }
 
 impl Method {
-    pub const ALL: [Method; 4] = [
+    pub const ALL: [Method; 5] = [
         Method::Thesis,
         Method::Constrained,
         Method::ConstrainedVqf,
         Method::Best,
+        Method::BestStreaming,
     ];
 
     pub fn name(self) -> &'static str {
@@ -44,6 +47,7 @@ impl Method {
             Method::Constrained => "constrained",
             Method::ConstrainedVqf => "constrained-vqf",
             Method::Best => "best",
+            Method::BestStreaming => "best-streaming",
         }
     }
 
@@ -64,7 +68,26 @@ impl Method {
             ..ThesisParams::default()
         };
         match self {
-            Method::Thesis | Method::Best => thesis::run(input, &params),
+            Method::Thesis => thesis::run(input, &params),
+            Method::Best | Method::BestStreaming => {
+                let mut series = if self == Method::Best {
+                    wrist::run(input, &WristParams::default())
+                } else {
+                    let out = if std::env::var("BACKWARD").is_ok() {
+                        wrist::offline::run_backward(input, &WristParams::default())
+                    } else {
+                        wrist::run_streaming(input, &WristParams::default())
+                    };
+                    AngleSeries {
+                        samples: out.iter().map(|w| w.angle).collect(),
+                        quality: out.iter().map(|w| w.quality).collect(),
+                    }
+                };
+                for s in &mut series.samples {
+                    s.flexion_deg -= calibration.table_offset_deg + calibration.zero_offset_deg;
+                }
+                series
+            }
             Method::Constrained | Method::ConstrainedVqf => {
                 let params = match self {
                     Method::ConstrainedVqf => ConstrainedParams {

@@ -40,6 +40,7 @@ mod tests {
                     deviation_deg: 0.0,
                 })
                 .collect(),
+            ..Default::default()
         }
     }
 

@@ -25,6 +25,7 @@ fn case(name: &str, seed: u64) -> Case {
                 deviation_deg: t.deviation_deg,
             })
             .collect(),
+        ..Default::default()
     };
     Case {
         input: TwoSensorInput::from_recording(&out.recording, roles),

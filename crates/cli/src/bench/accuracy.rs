@@ -115,6 +115,7 @@ pub fn run(args: &Args) -> Result<()> {
             (Method::Constrained, Calibration::default()),
             (Method::ConstrainedVqf, Calibration::default()),
             (Method::Best, Calibration::default()),
+            (Method::BestStreaming, Calibration::default()),
         ];
         for (method, calibration) in runs {
             let series = method.run_calibrated(&input, &calibration);

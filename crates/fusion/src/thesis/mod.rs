@@ -141,7 +141,10 @@ pub fn run(input: &TwoSensorInput, params: &ThesisParams) -> AngleSeries {
             deviation_deg: final_angle(hand.about_z_deg[k], forearm_z[k], &no_offsets),
         })
         .collect();
-    AngleSeries { samples }
+    AngleSeries {
+        samples,
+        quality: Vec::new(),
+    }
 }
 
 #[cfg(test)]

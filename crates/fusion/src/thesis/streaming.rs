@@ -20,14 +20,7 @@ use crate::output::AngleSample;
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
 
-/// One raw sample, in units.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct StreamSample {
-    pub own_ms: f64,
-    pub aligned_ms: f64,
-    pub accel_g: [f64; 3],
-    pub gyro_dps: [f64; 3],
-}
+pub use crate::input::StreamSample;
 
 /// One sensor's filtered plane angles at one instant (thesis sign).
 #[derive(Clone, Copy, Debug, PartialEq)]

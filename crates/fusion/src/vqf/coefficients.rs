@@ -12,7 +12,11 @@ use super::square;
 pub struct VqfCoefficients {
     /// Sampling time, s.
     pub ts_s: f64,
+    /// The inclination correction's low-pass (its time constant may be
+    /// changed in use: [`super::Vqf::set_tau_acc_s`]).
     pub acc_lp: Butterworth,
+    /// The motion bias estimate's low-passes, always at `tau_acc_s` of the settings.
+    pub motion_bias_lp: Butterworth,
     pub rest_gyr_lp: Butterworth,
     pub rest_acc_lp: Butterworth,
     /// Initial bias variance, and its ceiling.
@@ -33,6 +37,7 @@ impl VqfCoefficients {
         Self {
             ts_s,
             acc_lp: Butterworth::new(params.tau_acc_s, ts_s),
+            motion_bias_lp: Butterworth::new(params.tau_acc_s, ts_s),
             rest_gyr_lp: Butterworth::new(params.rest_filter_tau_s, ts_s),
             rest_acc_lp: Butterworth::new(params.rest_filter_tau_s, ts_s),
             bias_p0: square(params.bias_sigma_init_dps * 100.0),

@@ -52,6 +52,14 @@ impl<const N: usize> Default for LowPass<N> {
 }
 
 impl<const N: usize> LowPass<N> {
+    /// Moves a running filter to new coefficients, holding `output` as its
+    /// steady value, so the output goes on from there without a jump.
+    pub fn retune(&mut self, output: [f64; N], filter: &Butterworth) {
+        if let LowPass::Running { state } = self {
+            *state = core::array::from_fn(|i| filter.steady_state(output[i]));
+        }
+    }
+
     /// One sample through `filter`, whose time constant and sampling time
     /// decide when the averaging ends.
     pub fn step(&mut self, x: [f64; N], filter: &Butterworth, tau_s: f64, ts_s: f64) -> [f64; N] {

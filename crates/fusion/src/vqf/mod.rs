@@ -43,6 +43,8 @@ pub struct Vqf {
     params: VqfParams,
     coefficients: VqfCoefficients,
     state: VqfState,
+    /// The inclination correction's time constant now, s (the settings' `tau_acc_s` unless changed).
+    tau_acc_s: f64,
 }
 
 impl Vqf {
@@ -53,7 +55,29 @@ impl Vqf {
             params,
             coefficients,
             state: VqfState::new(coefficients.bias_p0),
+            tau_acc_s: params.tau_acc_s,
         }
+    }
+
+    /// Changes the inclination correction's time constant from the next
+    /// sample on, continuing from the current low-passed value. An
+    /// extension of the reference (which fixes it): a caller may trust the
+    /// accelerometer more when it knows there is no linear acceleration
+    /// (rest) or the strapdown integration has just failed (a saturated
+    /// gyroscope). The motion bias estimate keeps the settings' value.
+    pub fn set_tau_acc_s(&mut self, tau_s: f64) {
+        if tau_s == self.tau_acc_s {
+            return;
+        }
+        self.tau_acc_s = tau_s;
+        self.coefficients.acc_lp = Butterworth::new(tau_s, self.coefficients.ts_s);
+        let output = self.state.last_acc_lp.to_array();
+        self.state.acc_lp.retune(output, &self.coefficients.acc_lp);
+    }
+
+    /// The inclination correction's time constant now, s.
+    pub fn tau_acc_s(&self) -> f64 {
+        self.tau_acc_s
     }
 
     pub fn params(&self) -> &VqfParams {
@@ -166,11 +190,12 @@ impl Vqf {
         // The accelerometer in the almost-inertial frame, low-passed, then
         // into the 6-axis earth frame.
         let acc_inertial = s.gyr_quat * acc;
-        s.last_acc_lp =
-            DVec3::from_array(
-                s.acc_lp
-                    .step(acc_inertial.to_array(), &c.acc_lp, p.tau_acc_s, ts),
-            );
+        s.last_acc_lp = DVec3::from_array(s.acc_lp.step(
+            acc_inertial.to_array(),
+            &c.acc_lp,
+            self.tau_acc_s,
+            ts,
+        ));
         let acc_earth = (s.acc_quat * s.last_acc_lp).normalize_or_zero();
 
         // The smallest rotation that takes it to vertical.
@@ -203,10 +228,12 @@ impl Vqf {
         let r = DMat3::from_quat(q6);
         let rb = r * bias;
         let r_rows = r.transpose().to_cols_array(); // row-major, as the reference filters it
-        let r_lp = s.motion_bias_r_lp.step(r_rows, &c.acc_lp, p.tau_acc_s, ts);
+        let r_lp = s
+            .motion_bias_r_lp
+            .step(r_rows, &c.motion_bias_lp, p.tau_acc_s, ts);
         let bias_lp = s
             .motion_bias_lp
-            .step([rb.x, rb.y], &c.acc_lp, p.tau_acc_s, ts);
+            .step([rb.x, rb.y], &c.motion_bias_lp, p.tau_acc_s, ts);
 
         let measurement = if s.rest_detected && p.rest_bias_est_enabled {
             Some((

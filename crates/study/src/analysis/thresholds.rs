@@ -72,7 +72,14 @@ mod tests {
                 }
             })
             .collect();
-        let b = time_beyond(&AngleSeries { samples }, 30.0, 30.0);
+        let b = time_beyond(
+            &AngleSeries {
+                samples,
+                ..Default::default()
+            },
+            30.0,
+            30.0,
+        );
         assert!(
             (b.flexed_s - 3.0).abs() < 0.02 && (b.extended_s - 2.0).abs() < 0.02,
             "{b:?}"

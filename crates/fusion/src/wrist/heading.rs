@@ -1,0 +1,98 @@
+//! The relative heading from the wrist's kinematic constraint. Without a
+//! magnetometer each sensor's heading is arbitrary and drifts. The wrist is
+//! a two-degree-of-freedom joint: hand and forearm do not turn about the
+//! hand's long axis relative to each other. So the heading offset `delta`
+//! between the two earth frames is the one that makes the axial angle of
+//! `R_rel = R_forearm^T Rz(delta) R_hand` zero (after Laidig et al.'s
+//! heading correction for 2-DoF joints). Each sample takes a Newton step
+//! towards it, followed with time constant `tau_s` and weighted by how
+//! strongly the pose constrains the heading (not at all when both long
+//! axes are vertical).
+
+use crate::angles::decompose;
+use glam::DQuat;
+
+/// Axial angle per heading angle (deg per rad) under which a pose is taken
+/// not to constrain the heading (0.09 deg per deg).
+const MIN_SLOPE: f64 = 5.0;
+/// Largest heading change one sample may make, rad.
+const MAX_STEP_RAD: f64 = 0.05;
+/// How long an unconstrained heading keeps its confidence, s (a gyroscope
+/// bias error of 0.1 deg/s turns it by 3 deg in this time).
+const UNOBSERVED_S: f64 = 30.0;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HeadingTracker {
+    delta_rad: Option<f64>,
+    unobserved_s: f64,
+}
+
+fn axial_deg(forearm: DQuat, hand: DQuat, delta: f64) -> f64 {
+    decompose(forearm.inverse() * DQuat::from_rotation_z(delta) * hand).axial_deg
+}
+
+/// One Newton step towards zero axial angle and its weight; `None` where
+/// the pose does not constrain the heading.
+fn newton_step(forearm: DQuat, hand: DQuat, delta: f64) -> Option<(f64, f64)> {
+    let h = 1e-3;
+    let a = axial_deg(forearm, hand, delta);
+    let slope =
+        (axial_deg(forearm, hand, delta + h) - axial_deg(forearm, hand, delta - h)) / (2.0 * h);
+    if slope.abs() < MIN_SLOPE {
+        return None;
+    }
+    Some((-(a / slope), (slope.abs() / 57.3).min(1.0)))
+}
+
+impl HeadingTracker {
+    /// The heading offset after the sample `dt_s` after the last, rad.
+    pub fn update(&mut self, forearm: DQuat, hand: DQuat, dt_s: f64, tau_s: f64) -> f64 {
+        let Some(delta) = self.delta_rad.as_mut() else {
+            // The first sample: solve outright.
+            let mut delta = 0.0;
+            for _ in 0..20 {
+                if let Some((step, _)) = newton_step(forearm, hand, delta) {
+                    delta += step.clamp(-0.5, 0.5);
+                }
+            }
+            self.delta_rad = Some(delta);
+            return delta;
+        };
+        match newton_step(forearm, hand, *delta) {
+            Some((step, weight)) => {
+                let gain = weight * (1.0 - libm::exp(-dt_s / tau_s));
+                *delta += (step * gain).clamp(-MAX_STEP_RAD, MAX_STEP_RAD);
+                self.unobserved_s = 0.0;
+            }
+            None => self.unobserved_s += dt_s,
+        }
+        *delta
+    }
+
+    /// 0 to 1: falls while poses leave the heading unconstrained.
+    pub fn confidence(&self) -> f64 {
+        libm::exp(-self.unobserved_s / UNOBSERVED_S)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_the_heading_offset_that_removes_the_axial_angle() {
+        // The hand's earth frame is turned 40 deg from the forearm's; the wrist is flexed 30 deg.
+        let forearm = DQuat::from_rotation_x(0.3);
+        let relative = DQuat::from_rotation_y(-30f64.to_radians());
+        let hand = DQuat::from_rotation_z(-40f64.to_radians()) * forearm * relative;
+        let mut tracker = HeadingTracker::default();
+        let delta = tracker.update(forearm, hand, 0.01, 1.0);
+        assert!(
+            (delta.to_degrees() - 40.0).abs() < 1e-6,
+            "{}",
+            delta.to_degrees()
+        );
+        let angles = decompose(forearm.inverse() * DQuat::from_rotation_z(delta) * hand);
+        assert!((angles.flexion_deg - 30.0).abs() < 1e-6, "{angles:?}");
+    }
+}

@@ -1,0 +1,36 @@
+//! The project's best method (`--method best`): per sensor, VQF with its
+//! gyroscope peaks rebuilt where they clipped and a faster inclination
+//! correction where the accelerometer deserves it ([`sensor`]); for the
+//! pair, the relative heading from the wrist's 2-DoF constraint
+//! ([`heading`]); the contract's flexion and deviation, flexion unwrapped;
+//! and per sample, its quality. Quaternions throughout: no plane
+//! projections, so no cross-talk from deviation or pronation, no ±180 deg
+//! limit, no still start and no table calibration needed.
+//!
+//! | file | owns |
+//! | --- | --- |
+//! | [`params`] | the settings, all in seconds, degrees or g |
+//! | [`declip`] | rebuilding a gyroscope's clipped peaks |
+//! | [`sensor`] | one sensor's orientation and flags |
+//! | [`heading`] | the relative heading from the 2-DoF constraint |
+//! | [`stream`] | the causal form (the live view's) |
+//! | [`offline`] | the whole-trial form: forward and backward passes blended |
+
+pub mod declip;
+pub mod heading;
+pub mod offline;
+pub mod params;
+pub mod sensor;
+pub mod stream;
+
+pub use offline::{run, run_streaming};
+pub use params::WristParams;
+pub use stream::{WristSample, WristStream};
+
+use jointlab_protocol::Scale;
+
+/// The gyroscope rate at which a sample counts as clipped, deg/s: a hair
+/// under the full scale of the 16-bit counts.
+pub fn gyro_clip_dps(scale: &Scale) -> f64 {
+    32767.0 / scale.gyro_lsb_per_dps * 0.999
+}

@@ -1,0 +1,59 @@
+//! The wrist method's settings. Every one is a time, an angle or a rate,
+//! so none depends on the sampling rate.
+
+use crate::vqf::VqfParams;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WristParams {
+    /// Each sensor's VQF. The MPU-9150's gyroscope offsets reach several
+    /// deg/s, beyond the reference's 2 deg/s bias clip, which would keep
+    /// rest from ever being detected: 6 deg/s here.
+    pub vqf: VqfParams,
+    /// The inclination correction's time constant while the accelerometer
+    /// can be trusted more than usual (at rest, where it reads gravity
+    /// alone; in the first seconds; after a saturation), s.
+    pub fast_tau_acc_s: f64,
+    /// How long after the first sample the fast correction lasts, s.
+    pub warmup_s: f64,
+    /// How long after a saturation the fast correction lasts, s.
+    pub recovery_s: f64,
+    /// A sensor is disturbed when its accelerometer's magnitude is this far from 1 g.
+    pub disturbance_g: f64,
+    /// Largest sample interval that is not a gap, in nominal intervals.
+    pub gap_intervals: f64,
+    /// A gap at least this long is integrated blind (the rate over it is
+    /// unknown), so the fast correction follows it, s.
+    pub blind_gap_s: f64,
+    /// How fast the relative heading follows the 2-DoF constraint, s.
+    pub heading_tau_s: f64,
+    /// How long a hand sample waits for the forearm sample after it before
+    /// the forearm is extrapolated from its rate, s.
+    pub forearm_wait_s: f64,
+    /// The longest clipped stretch the gyroscope reconstruction bridges, s;
+    /// it is also the streaming form's longest added delay.
+    pub declip_max_s: f64,
+    /// The time over which confidence returns after the start, a gap or a
+    /// saturation, s.
+    pub settle_s: f64,
+}
+
+impl Default for WristParams {
+    fn default() -> Self {
+        Self {
+            vqf: VqfParams {
+                bias_clip_dps: 6.0,
+                ..VqfParams::default()
+            },
+            fast_tau_acc_s: 0.5,
+            warmup_s: 3.0,
+            recovery_s: 2.0,
+            disturbance_g: 0.15,
+            gap_intervals: 1.5,
+            blind_gap_s: 0.1,
+            heading_tau_s: 1.0,
+            forearm_wait_s: 0.1,
+            declip_max_s: 0.12,
+            settle_s: 2.0,
+        }
+    }
+}

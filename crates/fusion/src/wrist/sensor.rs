@@ -1,0 +1,225 @@
+//! One sensor's orientation: its gyroscope's clipped peaks rebuilt
+//! ([`super::declip`]), then VQF ([`crate::vqf`]) with the inclination
+//! correction made faster while the accelerometer deserves more trust (at
+//! rest, in the first seconds, after a gap or a saturation), and the
+//! sample's quality flags.
+
+use super::declip::{Declipper, Timed};
+use super::WristParams;
+use crate::input::StreamSample;
+use crate::vqf::{Vqf, STANDARD_GRAVITY_M_S2};
+use alloc::vec::Vec;
+use glam::{DQuat, DVec3};
+
+const DEG: f64 = core::f64::consts::PI / 180.0;
+/// Samples held at the start to learn the sampling interval.
+const STARTUP_SAMPLES: usize = 8;
+/// Assumed when a stream ends before its interval is known, ms.
+const DEFAULT_INTERVAL_MS: f64 = 10.0;
+/// Longest time step integrated, s (beyond: a gap, bridged by the accelerometer).
+const MAX_STEP_S: f64 = 0.5;
+
+/// One sensor's state at one of its samples.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorEstimate {
+    pub time_s: f64,
+    pub own_ms: f64,
+    pub aligned_ms: f64,
+    /// Sensor to the 6-axis earth frame (z up, heading arbitrary).
+    pub orientation: DQuat,
+    /// Angular rate with the bias removed, sensor frame, rad/s.
+    pub rate_rad_s: DVec3,
+    pub rest: bool,
+    pub disturbed: bool,
+    pub saturated: bool,
+    /// Packets were missing just before this sample.
+    pub gap: bool,
+    /// 0 to 1: how settled the estimator is.
+    pub confidence: f64,
+}
+
+impl SensorEstimate {
+    /// The thesis's plane angle about y (`atan2(z, x)` of gravity in the
+    /// sensor frame), deg: what the live view shows as the sensor's own angle.
+    pub fn about_y_deg(&self) -> f64 {
+        let up = self.orientation.inverse() * DVec3::Z;
+        libm::atan2(up.z, up.x).to_degrees()
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct SensorTracker {
+    params: WristParams,
+    declipper: Declipper,
+    /// Samples held until the sampling interval is known.
+    startup: Vec<Timed>,
+    vqf: Option<Vqf>,
+    interval_ms: f64,
+    first_own_ms: f64,
+    last_own_ms: f64,
+    /// The last sample that followed a blind gap or was saturated, ms.
+    last_trouble_ms: Option<f64>,
+    ready: Vec<Timed>,
+    latest: Option<SensorEstimate>,
+    /// The gyroscope bias VQF starts from, rad/s.
+    initial_bias_rad_s: DVec3,
+}
+
+impl SensorTracker {
+    /// `clip_dps`: the gyroscope's full scale.
+    pub fn new(params: WristParams, clip_dps: f64) -> Self {
+        let max_run = (params.declip_max_s * 1000.0 / DEFAULT_INTERVAL_MS) as usize;
+        Self {
+            params,
+            declipper: Declipper::new(clip_dps, max_run),
+            startup: Vec::with_capacity(STARTUP_SAMPLES),
+            vqf: None,
+            interval_ms: DEFAULT_INTERVAL_MS,
+            first_own_ms: 0.0,
+            last_own_ms: 0.0,
+            last_trouble_ms: None,
+            ready: Vec::new(),
+            latest: None,
+            initial_bias_rad_s: DVec3::ZERO,
+        }
+    }
+
+    /// Starts VQF from a known gyroscope bias (rad/s) instead of zero: the
+    /// offline form's later passes start from what an earlier pass learnt.
+    pub fn with_initial_bias(mut self, bias_rad_s: DVec3) -> Self {
+        self.initial_bias_rad_s = bias_rad_s;
+        self
+    }
+
+    /// VQF's gyroscope bias estimate now, rad/s (zero before it starts).
+    pub fn bias_rad_s(&self) -> DVec3 {
+        self.vqf.map_or(DVec3::ZERO, |v| v.bias_estimate().0)
+    }
+
+    /// The newest estimate.
+    pub fn latest(&self) -> Option<&SensorEstimate> {
+        self.latest.as_ref()
+    }
+
+    /// The sampling interval in use, ms.
+    pub fn interval_ms(&self) -> f64 {
+        self.interval_ms
+    }
+
+    pub fn push(
+        &mut self,
+        sample: StreamSample,
+        time_s: f64,
+        out: &mut impl FnMut(SensorEstimate),
+    ) {
+        let mut ready = core::mem::take(&mut self.ready);
+        self.declipper.push(sample, time_s, &mut |t| ready.push(t));
+        for t in ready.drain(..) {
+            self.accept(t, out);
+        }
+        self.ready = ready;
+    }
+
+    /// Ends the stream: everything held comes out.
+    pub fn flush(&mut self, out: &mut impl FnMut(SensorEstimate)) {
+        let mut ready = core::mem::take(&mut self.ready);
+        self.declipper.flush(&mut |t| ready.push(t));
+        for t in ready.drain(..) {
+            self.accept(t, out);
+        }
+        self.ready = ready;
+        if self.vqf.is_none() {
+            self.start(out);
+        }
+    }
+
+    fn accept(&mut self, t: Timed, out: &mut impl FnMut(SensorEstimate)) {
+        if self.vqf.is_some() {
+            let estimate = self.step(t);
+            out(estimate);
+            return;
+        }
+        self.startup.push(t);
+        if self.startup.len() >= STARTUP_SAMPLES {
+            self.start(out);
+        }
+    }
+
+    /// Learns the interval from the samples held (their median positive
+    /// step), starts VQF and runs them through it.
+    fn start(&mut self, out: &mut impl FnMut(SensorEstimate)) {
+        let Some(first) = self.startup.first() else {
+            return;
+        };
+        let mut steps: Vec<f64> = self
+            .startup
+            .windows(2)
+            .map(|w| w[1].sample.own_ms - w[0].sample.own_ms)
+            .filter(|&d| d > 0.0)
+            .collect();
+        steps.sort_by(f64::total_cmp);
+        self.interval_ms = steps
+            .get(steps.len() / 2)
+            .copied()
+            .unwrap_or(DEFAULT_INTERVAL_MS);
+        self.first_own_ms = first.sample.own_ms;
+        self.last_own_ms = first.sample.own_ms;
+        let mut vqf = Vqf::new(self.params.vqf, self.interval_ms / 1000.0);
+        let mut state = *vqf.state();
+        state.bias_rad_s = self.initial_bias_rad_s;
+        vqf.set_state(state);
+        self.vqf = Some(vqf);
+        let held = core::mem::take(&mut self.startup);
+        for t in held {
+            let estimate = self.step(t);
+            out(estimate);
+        }
+    }
+
+    fn step(&mut self, t: Timed) -> SensorEstimate {
+        let p = self.params;
+        let s = t.sample;
+        let step_ms = s.own_ms - self.last_own_ms;
+        self.last_own_ms = s.own_ms;
+        let gap = step_ms > p.gap_intervals * self.interval_ms;
+        if step_ms >= p.blind_gap_s * 1000.0 || t.saturated {
+            self.last_trouble_ms = Some(s.own_ms);
+        }
+        let since_start_s = (s.own_ms - self.first_own_ms) / 1000.0;
+        let since_trouble_s = self
+            .last_trouble_ms
+            .map_or(f64::INFINITY, |ms| (s.own_ms - ms) / 1000.0);
+        let vqf = self.vqf.as_mut().expect("started");
+        let fast =
+            since_start_s < p.warmup_s || since_trouble_s < p.recovery_s || vqf.rest_detected();
+        vqf.set_tau_acc_s(if fast {
+            p.fast_tau_acc_s
+        } else {
+            p.vqf.tau_acc_s
+        });
+        let gyr = DVec3::from_array(s.gyro_dps) * DEG;
+        let acc_g = DVec3::from_array(s.accel_g);
+        vqf.update_gyr(gyr, (step_ms / 1000.0).clamp(0.0, MAX_STEP_S));
+        vqf.update_acc(acc_g * STANDARD_GRAVITY_M_S2);
+        let settled = |since_s: f64| 1.0 - libm::exp(-since_s / p.settle_s);
+        let confidence = if t.saturated {
+            0.0
+        } else {
+            settled(since_start_s) * settled(since_trouble_s)
+        };
+        let estimate = SensorEstimate {
+            time_s: t.time_s,
+            own_ms: s.own_ms,
+            aligned_ms: s.aligned_ms,
+            orientation: vqf.quat_6d(),
+            rate_rad_s: gyr - vqf.bias_estimate().0,
+            rest: vqf.rest_detected(),
+            disturbed: (acc_g.length() - 1.0).abs() > p.disturbance_g,
+            saturated: t.saturated,
+            gap,
+            confidence,
+        };
+        self.latest = Some(estimate);
+        estimate
+    }
+}

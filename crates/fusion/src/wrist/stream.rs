@@ -1,0 +1,218 @@
+//! The wrist method, causal: samples in as they arrive, angles out as soon
+//! as both sensors' estimates around a hand sample are known. The delay is
+//! the forearm's next sample (at most `forearm_wait_s`, after which the
+//! forearm is carried forward by its own rate) plus, around a clipped
+//! gyroscope peak, the time to bridge it (at most `declip_max_s`).
+
+use super::heading::HeadingTracker;
+use super::sensor::{SensorEstimate, SensorTracker};
+use super::WristParams;
+use crate::angles::{decompose, Unwrapper};
+use crate::input::StreamSample;
+use crate::output::{AngleSample, Quality};
+use alloc::collections::VecDeque;
+use alloc::vec::Vec;
+use glam::{DQuat, DVec3};
+
+/// One output: the angles of a hand sample and what is known of them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WristSample {
+    pub angle: AngleSample,
+    pub quality: Quality,
+}
+
+/// Forearm estimates kept for pairing.
+const FOREARM_KEPT: usize = 256;
+/// Hand estimates held at most while no forearm estimate exists at all.
+const MAX_WAITING_UNPAIRED: usize = 50;
+
+/// The forearm at a hand sample's instant.
+struct ForearmAt {
+    orientation: DQuat,
+    rest: bool,
+    disturbed: bool,
+    saturated: bool,
+    gap: bool,
+    confidence: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct WristStream {
+    params: WristParams,
+    pub hand: SensorTracker,
+    pub forearm: SensorTracker,
+    /// Hand estimates waiting for the forearm, oldest first.
+    waiting: VecDeque<SensorEstimate>,
+    /// Recent forearm estimates, oldest first.
+    forearm_recent: VecDeque<SensorEstimate>,
+    heading: HeadingTracker,
+    flexion: Unwrapper,
+    last_paired_own_ms: Option<f64>,
+    scratch: Vec<SensorEstimate>,
+}
+
+impl WristStream {
+    /// `clip_dps`: the gyroscopes' full scale.
+    pub fn new(params: WristParams, clip_dps: f64) -> Self {
+        Self {
+            params,
+            hand: SensorTracker::new(params, clip_dps),
+            forearm: SensorTracker::new(params, clip_dps),
+            waiting: VecDeque::new(),
+            forearm_recent: VecDeque::new(),
+            heading: HeadingTracker::default(),
+            flexion: Unwrapper::default(),
+            last_paired_own_ms: None,
+            scratch: Vec::new(),
+        }
+    }
+
+    /// Starts both sensors' estimators from known gyroscope biases, rad/s.
+    pub fn with_initial_biases(mut self, hand_rad_s: DVec3, forearm_rad_s: DVec3) -> Self {
+        self.hand = self.hand.with_initial_bias(hand_rad_s);
+        self.forearm = self.forearm.with_initial_bias(forearm_rad_s);
+        self
+    }
+
+    /// A hand sample; `time_s` is its output time.
+    pub fn push_hand(
+        &mut self,
+        sample: StreamSample,
+        time_s: f64,
+        out: &mut impl FnMut(WristSample),
+    ) {
+        let mut ready = core::mem::take(&mut self.scratch);
+        self.hand.push(sample, time_s, &mut |e| ready.push(e));
+        self.waiting.extend(ready.drain(..));
+        self.scratch = ready;
+        self.release(false, out);
+    }
+
+    pub fn push_forearm(&mut self, sample: StreamSample, out: &mut impl FnMut(WristSample)) {
+        let mut ready = core::mem::take(&mut self.scratch);
+        self.forearm.push(sample, 0.0, &mut |e| ready.push(e));
+        for e in ready.drain(..) {
+            if self.forearm_recent.len() == FOREARM_KEPT {
+                self.forearm_recent.pop_front();
+            }
+            self.forearm_recent.push_back(e);
+        }
+        self.scratch = ready;
+        self.release(false, out);
+    }
+
+    /// Ends both streams and emits every hand sample still held.
+    pub fn flush(&mut self, out: &mut impl FnMut(WristSample)) {
+        let mut ready = core::mem::take(&mut self.scratch);
+        self.forearm.flush(&mut |e| ready.push(e));
+        self.forearm_recent.extend(ready.drain(..));
+        self.hand.flush(&mut |e| ready.push(e));
+        self.waiting.extend(ready.drain(..));
+        self.scratch = ready;
+        self.release(true, out);
+    }
+
+    /// Emits the waiting hand samples whose forearm is known (or, at the
+    /// end, or after waiting too long, carried forward).
+    fn release(&mut self, ending: bool, out: &mut impl FnMut(WristSample)) {
+        let wait_ms = self.params.forearm_wait_s * 1000.0;
+        while let Some(&hand) = self.waiting.front() {
+            let newest_ms = self
+                .waiting
+                .back()
+                .map_or(hand.aligned_ms, |h| h.aligned_ms);
+            let waited_long = ending || newest_ms - hand.aligned_ms > wait_ms;
+            let Some(forearm) = self.forearm_at(&hand, waited_long) else {
+                if self.forearm_recent.is_empty() && self.waiting.len() > MAX_WAITING_UNPAIRED {
+                    // No forearm at all yet: nothing to pair with.
+                    self.waiting.pop_front();
+                    continue;
+                }
+                return;
+            };
+            self.waiting.pop_front();
+            out(self.combine(&hand, &forearm));
+        }
+    }
+
+    /// The forearm at the hand sample's instant: interpolated between the
+    /// estimates around it, held before the first, or (when `carry` says
+    /// the wait is over) carried forward from the newest by its rate.
+    fn forearm_at(&mut self, hand: &SensorEstimate, carry: bool) -> Option<ForearmAt> {
+        let t = hand.aligned_ms;
+        let next = self.forearm_recent.iter().position(|f| f.aligned_ms >= t);
+        match next {
+            Some(0) => Some(at_estimate(
+                &self.forearm_recent[0],
+                self.forearm_recent[0].orientation,
+            )),
+            Some(j) => {
+                // Later hand samples never need what lies before `j - 1`.
+                self.forearm_recent.drain(..j - 1);
+                let (a, b) = (&self.forearm_recent[0], &self.forearm_recent[1]);
+                let f = if b.aligned_ms > a.aligned_ms {
+                    (t - a.aligned_ms) / (b.aligned_ms - a.aligned_ms)
+                } else {
+                    1.0
+                };
+                let mut at = at_estimate(b, a.orientation.slerp(b.orientation, f));
+                at.saturated |= a.saturated;
+                at.rest &= a.rest;
+                at.confidence = at.confidence.min(a.confidence);
+                Some(at)
+            }
+            None if carry => {
+                let last = self.forearm_recent.back()?;
+                let ahead_s = ((t - last.aligned_ms) / 1000.0).min(self.params.forearm_wait_s);
+                let turn = last.rate_rad_s * ahead_s;
+                let orientation = (last.orientation * DQuat::from_scaled_axis(turn)).normalize();
+                let mut at = at_estimate(last, orientation);
+                at.gap |=
+                    t - last.aligned_ms > self.params.gap_intervals * self.forearm.interval_ms();
+                Some(at)
+            }
+            None => None,
+        }
+    }
+
+    fn combine(&mut self, hand: &SensorEstimate, forearm: &ForearmAt) -> WristSample {
+        let dt_s = self
+            .last_paired_own_ms
+            .map_or(0.0, |ms| ((hand.own_ms - ms) / 1000.0).max(0.0));
+        self.last_paired_own_ms = Some(hand.own_ms);
+        let delta = self.heading.update(
+            forearm.orientation,
+            hand.orientation,
+            dt_s,
+            self.params.heading_tau_s,
+        );
+        let angles = decompose(
+            forearm.orientation.inverse() * DQuat::from_rotation_z(delta) * hand.orientation,
+        );
+        WristSample {
+            angle: AngleSample {
+                time_s: hand.time_s,
+                flexion_deg: self.flexion.unwrap(angles.flexion_deg),
+                deviation_deg: angles.deviation_deg,
+            },
+            quality: Quality {
+                rest: hand.rest && forearm.rest,
+                disturbance: hand.disturbed || forearm.disturbed,
+                gap: hand.gap || forearm.gap,
+                saturation: hand.saturated || forearm.saturated,
+                confidence: hand.confidence * forearm.confidence * self.heading.confidence(),
+            },
+        }
+    }
+}
+
+fn at_estimate(e: &SensorEstimate, orientation: DQuat) -> ForearmAt {
+    ForearmAt {
+        orientation,
+        rest: e.rest,
+        disturbed: e.disturbed,
+        saturated: e.saturated,
+        gap: e.gap,
+        confidence: e.confidence,
+    }
+}
