@@ -73,11 +73,7 @@ impl Method {
                 let mut series = if self == Method::Best {
                     wrist::run(input, &WristParams::default())
                 } else {
-                    let out = if std::env::var("BACKWARD").is_ok() {
-                        wrist::offline::run_backward(input, &WristParams::default())
-                    } else {
-                        wrist::run_streaming(input, &WristParams::default())
-                    };
+                    let out = wrist::run_streaming(input, &WristParams::default());
                     AngleSeries {
                         samples: out.iter().map(|w| w.angle).collect(),
                         quality: out.iter().map(|w| w.quality).collect(),
