@@ -21,11 +21,9 @@ extern crate alloc;
 
 pub mod angles;
 pub mod calibration;
-pub mod constrained;
 pub mod evaluate;
 pub mod input;
 pub mod method;
-pub mod orientation;
 pub mod output;
 pub mod thesis;
 pub mod vqf;

@@ -1,6 +1,5 @@
 //! The methods offered by name (`jointlab angles --method NAME`).
 
-use crate::constrained::{self, ConstrainedParams, SensorEstimator};
 use crate::input::TwoSensorInput;
 use crate::output::AngleSeries;
 use crate::thesis::{self, ThesisParams};
@@ -21,11 +20,6 @@ pub struct Calibration {
 pub enum Method {
     /// The thesis's chapter 5 algorithm, faithfully.
     Thesis,
-    /// Per-sensor quaternion orientations and the wrist's 2-DoF constraint
-    /// for the relative heading (work in progress towards fusion (2)).
-    Constrained,
-    /// The constrained method on VQF orientations.
-    ConstrainedVqf,
     /// The project's most accurate method: [`crate::wrist`], offline form.
     Best,
     /// The same, causal: what the live view shows.
@@ -33,19 +27,11 @@ pub enum Method {
 }
 
 impl Method {
-    pub const ALL: [Method; 5] = [
-        Method::Thesis,
-        Method::Constrained,
-        Method::ConstrainedVqf,
-        Method::Best,
-        Method::BestStreaming,
-    ];
+    pub const ALL: [Method; 3] = [Method::Thesis, Method::Best, Method::BestStreaming];
 
     pub fn name(self) -> &'static str {
         match self {
             Method::Thesis => "thesis",
-            Method::Constrained => "constrained",
-            Method::ConstrainedVqf => "constrained-vqf",
             Method::Best => "best",
             Method::BestStreaming => "best-streaming",
         }
@@ -79,20 +65,6 @@ impl Method {
                         quality: out.iter().map(|w| w.quality).collect(),
                     }
                 };
-                for s in &mut series.samples {
-                    s.flexion_deg -= calibration.table_offset_deg + calibration.zero_offset_deg;
-                }
-                series
-            }
-            Method::Constrained | Method::ConstrainedVqf => {
-                let params = match self {
-                    Method::ConstrainedVqf => ConstrainedParams {
-                        estimator: SensorEstimator::Vqf(constrained::vqf_params_for_mpu9150()),
-                        ..ConstrainedParams::default()
-                    },
-                    _ => ConstrainedParams::default(),
-                };
-                let mut series = constrained::run(input, &params);
                 for s in &mut series.samples {
                     s.flexion_deg -= calibration.table_offset_deg + calibration.zero_offset_deg;
                 }

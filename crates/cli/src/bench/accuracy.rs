@@ -112,8 +112,6 @@ pub fn run(args: &Args) -> Result<()> {
                     zero_offset_deg: 0.0,
                 },
             ),
-            (Method::Constrained, Calibration::default()),
-            (Method::ConstrainedVqf, Calibration::default()),
             (Method::Best, Calibration::default()),
             (Method::BestStreaming, Calibration::default()),
         ];

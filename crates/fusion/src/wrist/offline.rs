@@ -77,10 +77,13 @@ fn pass(
         let s = series.stream_sample(k);
         match direction {
             Direction::Forward => s,
+            // A gyroscope sample is the rate over the interval that ends at
+            // it: going backwards, the step that arrives at sample k is
+            // turned by sample k + 1's rate.
             Direction::Backward => StreamSample {
                 own_ms: -s.own_ms,
                 aligned_ms: -s.aligned_ms,
-                gyro_dps: s.gyro_dps.map(|v| -v),
+                gyro_dps: series.gyro_dps[(k + 1).min(series.len() - 1)].map(|v| -v),
                 ..s
             },
         }

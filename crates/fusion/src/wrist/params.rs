@@ -13,6 +13,10 @@ pub struct WristParams {
     /// can be trusted more than usual (at rest, where it reads gravity
     /// alone; in the first seconds; after a saturation), s.
     pub fast_tau_acc_s: f64,
+    /// The start's fast correction waits while the sensor turns faster
+    /// than this, deg/s: then the accelerometer also feels the motion's own
+    /// accelerations.
+    pub fast_max_rate_dps: f64,
     /// How long after the first sample the fast correction lasts, s.
     pub warmup_s: f64,
     /// How long after a saturation the fast correction lasts, s.
@@ -44,7 +48,8 @@ impl Default for WristParams {
                 bias_clip_dps: 6.0,
                 ..VqfParams::default()
             },
-            fast_tau_acc_s: 0.5,
+            fast_tau_acc_s: 0.2,
+            fast_max_rate_dps: 30.0,
             warmup_s: 3.0,
             recovery_s: 2.0,
             disturbance_g: 0.15,

@@ -190,15 +190,21 @@ impl SensorTracker {
             .last_trouble_ms
             .map_or(f64::INFINITY, |ms| (s.own_ms - ms) / 1000.0);
         let vqf = self.vqf.as_mut().expect("started");
-        let fast =
-            since_start_s < p.warmup_s || since_trouble_s < p.recovery_s || vqf.rest_detected();
+        let gyr = DVec3::from_array(s.gyro_dps) * DEG;
+        let acc_g = DVec3::from_array(s.accel_g);
+        let disturbed = (acc_g.length() - 1.0).abs() > p.disturbance_g;
+        let quiet =
+            !disturbed && (gyr - vqf.bias_estimate().0).length() < p.fast_max_rate_dps * DEG;
+        // After a saturation the integration has already failed: correct
+        // fast even while moving. At the start, only while quiet.
+        let recovering = since_trouble_s < p.recovery_s;
+        let warming_up = since_start_s < p.warmup_s && quiet;
+        let fast = vqf.rest_detected() || recovering || warming_up;
         vqf.set_tau_acc_s(if fast {
             p.fast_tau_acc_s
         } else {
             p.vqf.tau_acc_s
         });
-        let gyr = DVec3::from_array(s.gyro_dps) * DEG;
-        let acc_g = DVec3::from_array(s.accel_g);
         vqf.update_gyr(gyr, (step_ms / 1000.0).clamp(0.0, MAX_STEP_S));
         vqf.update_acc(acc_g * STANDARD_GRAVITY_M_S2);
         let settled = |since_s: f64| 1.0 - libm::exp(-since_s / p.settle_s);
@@ -214,7 +220,7 @@ impl SensorTracker {
             orientation: vqf.quat_6d(),
             rate_rad_s: gyr - vqf.bias_estimate().0,
             rest: vqf.rest_detected(),
-            disturbed: (acc_g.length() - 1.0).abs() > p.disturbance_g,
+            disturbed,
             saturated: t.saturated,
             gap,
             confidence,
