@@ -58,15 +58,38 @@ pub fn run(args: &Args) -> Result<()> {
     }
 }
 
-/// `time_s,flexion_deg,deviation_deg`, ms resolution for time, 0.1 mdeg for angles.
+/// `time_s,flexion_deg,deviation_deg`, ms resolution for time, 0.1 mdeg for
+/// angles; from methods that judge their samples, then
+/// `rest,disturbance,gap,saturation` (0 or 1) and `confidence` (0 to 1).
 pub fn write_csv(series: &AngleSeries, mut out: impl Write) -> std::io::Result<()> {
-    writeln!(out, "time_s,flexion_deg,deviation_deg")?;
-    for s in &series.samples {
+    let with_quality = series.quality.len() == series.samples.len() && !series.quality.is_empty();
+    if with_quality {
         writeln!(
+            out,
+            "time_s,flexion_deg,deviation_deg,rest,disturbance,gap,saturation,confidence"
+        )?;
+    } else {
+        writeln!(out, "time_s,flexion_deg,deviation_deg")?;
+    }
+    for (k, s) in series.samples.iter().enumerate() {
+        write!(
             out,
             "{:.3},{:.4},{:.4}",
             s.time_s, s.flexion_deg, s.deviation_deg
         )?;
+        if with_quality {
+            let q = &series.quality[k];
+            write!(
+                out,
+                ",{},{},{},{},{:.3}",
+                u8::from(q.rest),
+                u8::from(q.disturbance),
+                u8::from(q.gap),
+                u8::from(q.saturation),
+                q.confidence
+            )?;
+        }
+        writeln!(out)?;
     }
     out.flush()
 }

@@ -87,7 +87,20 @@ fn writes_to_a_file_and_best_is_the_default() {
     assert!(out.status.success());
     assert!(out.stdout.is_empty());
     let text = std::fs::read_to_string(&out_path).unwrap();
-    assert!(rows(&text).len() > 10_000);
+    assert_eq!(
+        text.lines().next(),
+        Some("time_s,flexion_deg,deviation_deg,rest,disturbance,gap,saturation,confidence")
+    );
+    let rows = rows(&text);
+    assert!(rows.len() > 10_000);
+    // The arm rests 5 s at each set angle: most rows are at rest, none
+    // saturated (the stepper turns at 30 deg/s), confidence in [0, 1].
+    let share =
+        |col: usize| rows.iter().filter(|r| r[col] == 1.0).count() as f64 / rows.len() as f64;
+    assert!(share(3) > 0.5, "rest share {}", share(3));
+    assert_eq!(share(6), 0.0, "saturation");
+    assert!(rows.iter().all(|r| (0.0..=1.0).contains(&r[7])));
+    assert!(rows.iter().filter(|r| r[7] > 0.9).count() as f64 > 0.8 * rows.len() as f64);
 }
 
 #[test]

@@ -1,0 +1,161 @@
+//! The wrist method (`--method best`) on the simulator, against the issue's
+//! targets: the thesis's rigs, free wrist activity, other sampling rates, a
+//! poor radio link, and the streaming form beside the offline one.
+
+use jointlab_fusion::evaluate::{score, Scores, TruthSample};
+use jointlab_fusion::{AngleSeries, Method, Roles, TwoSensorInput};
+use jointlab_sim::scenario::Setup;
+use jointlab_sim::{Output, Scenario, Simulator};
+
+fn simulate(name: &str, tweak: impl FnOnce(&mut Setup)) -> Output {
+    let scenario = Scenario::by_name(name).unwrap();
+    let mut setup = (scenario.build)(1);
+    tweak(&mut setup);
+    Simulator::from_setup(setup, 1).run_to_end()
+}
+
+fn run(out: &Output, method: Method, min_plateau_s: f64) -> (AngleSeries, Scores) {
+    let roles = Roles::resolve(&out.recording, None, None).unwrap();
+    let input = TwoSensorInput::from_recording(&out.recording, roles);
+    let truth: Vec<TruthSample> = out
+        .truth
+        .iter()
+        .map(|t| TruthSample {
+            time_s: t.time_s,
+            flexion_deg: t.flexion_deg,
+        })
+        .collect();
+    let series = method.run(&input);
+    assert_eq!(series.samples.len(), input.hand.len());
+    if method != Method::Thesis {
+        assert_eq!(series.quality.len(), input.hand.len());
+    }
+    let scores = score(&series.samples, &truth, min_plateau_s);
+    (series, scores)
+}
+
+fn scores(name: &str, method: Method, min_plateau_s: f64) -> Scores {
+    run(&simulate(name, |_| {}), method, min_plateau_s).1
+}
+
+#[test]
+fn the_thesis_rigs_within_a_degree_and_never_worse_than_the_thesis() {
+    for (name, plateau_s) in [
+        ("pan-tilt-250ms", 0.1),
+        ("butterfly-slow", 0.3),
+        ("butterfly-fast", 0.3),
+        ("precise", 2.0),
+        ("fixed-angle-30", 5.0),
+    ] {
+        let best = scores(name, Method::Best, plateau_s);
+        let thesis = scores(name, Method::Thesis, plateau_s);
+        assert!(
+            best.rmse_deg <= 1.0 && best.max_error_deg <= 3.0,
+            "{name}: RMSE {:.2}, max {:.2}",
+            best.rmse_deg,
+            best.max_error_deg
+        );
+        assert!(
+            best.rmse_deg <= thesis.rmse_deg,
+            "{name}: {:.2} against the thesis's {:.2}",
+            best.rmse_deg,
+            thesis.rmse_deg
+        );
+    }
+}
+
+#[test]
+fn plateaus_of_the_step_rigs_read_within_half_a_degree_on_average() {
+    for (name, plateau_s) in [("pan-tilt-250ms", 0.1), ("precise", 2.0)] {
+        let best = scores(name, Method::Best, plateau_s);
+        assert!(!best.plateaus.is_empty());
+        assert!(
+            best.plateau_mean_error_deg() <= 0.5,
+            "{name}: {:.2}",
+            best.plateau_mean_error_deg()
+        );
+    }
+}
+
+#[test]
+fn free_wrist_motion_within_target_and_the_clipped_shaking_is_flagged() {
+    let out = simulate("free-wrist", |_| {});
+    let (series, best) = run(&out, Method::Best, 0.0);
+    assert!(best.rmse_deg <= 1.5, "{:.2}", best.rmse_deg);
+    let thesis = run(&out, Method::Thesis, 0.0).1;
+    assert!(
+        best.rmse_deg * 4.0 < thesis.rmse_deg,
+        "{:.2} vs {:.2}",
+        best.rmse_deg,
+        thesis.rmse_deg
+    );
+    // The shaking burst starts at 55 % of the 120 s and lasts 6 s.
+    let flagged = |from_s: f64, to_s: f64| {
+        series
+            .samples
+            .iter()
+            .zip(&series.quality)
+            .filter(|(s, q)| (from_s..to_s).contains(&s.time_s) && q.saturation)
+            .count()
+    };
+    assert_eq!(flagged(0.0, 60.0), 0);
+    assert!(flagged(66.0, 72.5) > 20, "{}", flagged(66.0, 72.5));
+    // The still start is rest; the confidence there grows from zero only in the streaming form.
+    assert!(series.quality[300].rest, "{:?}", series.quality[300]);
+}
+
+#[test]
+fn the_streaming_form_stays_within_one_and_a_half_times_the_offline_error() {
+    for (name, plateau_s) in [
+        ("pan-tilt-250ms", 0.1),
+        ("butterfly-fast", 0.3),
+        ("precise", 2.0),
+        ("free-wrist", 0.0),
+    ] {
+        let out = simulate(name, |_| {});
+        let offline = run(&out, Method::Best, plateau_s).1;
+        let streaming = run(&out, Method::BestStreaming, plateau_s).1;
+        assert!(
+            streaming.rmse_deg <= 1.5 * offline.rmse_deg,
+            "{name}: streaming {:.2}, offline {:.2}",
+            streaming.rmse_deg,
+            offline.rmse_deg
+        );
+    }
+}
+
+#[test]
+fn sampling_at_50_and_200_hz() {
+    for period_ms in [20.0, 5.0] {
+        let out = simulate("free-wrist", |setup| {
+            for sensor in &mut setup.sensors {
+                sensor.clock.period_ms = period_ms;
+                sensor.clock.jitter_ms = 0.25 * period_ms / 10.0;
+            }
+        });
+        let best = run(&out, Method::Best, 0.0).1;
+        assert!(best.rmse_deg <= 2.0, "{period_ms} ms: {:.2}", best.rmse_deg);
+    }
+}
+
+#[test]
+fn a_poor_link_and_a_jittery_clock_cost_little_and_gaps_are_flagged() {
+    let clean = run(&simulate("free-wrist", |_| {}), Method::Best, 0.0).1;
+    let out = simulate("free-wrist", |setup| {
+        for sensor in &mut setup.sensors {
+            // About 5 % loss, much of it in bursts; ticks 8 to 12 ms apart.
+            sensor.link.p_loss_good = 0.02;
+            sensor.link.p_good_to_bad *= 4.0;
+            sensor.clock.jitter_ms = 2.0;
+        }
+    });
+    let (series, poor) = run(&out, Method::Best, 0.0);
+    assert!(
+        poor.rmse_deg <= clean.rmse_deg + 0.5,
+        "{:.2} vs {:.2}",
+        poor.rmse_deg,
+        clean.rmse_deg
+    );
+    let gaps = series.quality.iter().filter(|q| q.gap).count();
+    assert!(gaps > 100, "{gaps} samples after a gap");
+}
