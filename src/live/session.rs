@@ -1,13 +1,14 @@
 //! The live session: whatever bytes arrive (a dongle or the demo), decoded
-//! by the protocol crate, each sensor tracked, the thesis method run
-//! causally on the hand and forearm pair, and a snapshot for the view.
+//! by the protocol crate, each sensor tracked, the best method's streaming
+//! form ([`jointlab_fusion::wrist::WristStream`]) run on the hand and
+//! forearm pair, and a snapshot for the view.
 //!
 //! Pure: time comes in as an argument (host ms), nothing here touches the
 //! browser, so it is tested natively.
 
-use jointlab_fusion::thesis::streaming::{StreamSample, ThesisStream};
-use jointlab_fusion::thesis::ThesisParams;
-use jointlab_fusion::{AngleSample, Roles};
+use jointlab_fusion::input::StreamSample;
+use jointlab_fusion::wrist::{self, WristParams, WristStream};
+use jointlab_fusion::{AngleSample, Quality, Roles};
 use jointlab_protocol::clock::ClockFitter;
 use jointlab_protocol::report::DongleReport;
 use jointlab_protocol::{
@@ -83,6 +84,8 @@ pub struct LiveSnapshot {
     pub sensors: Vec<SensorView>,
     pub roles: Option<Roles>,
     pub latest: Option<AngleSample>,
+    /// What the method knows of the latest angle.
+    pub latest_quality: Option<Quality>,
     pub malformed: MalformedCounts,
     pub ignored_packets: u64,
     /// The newest counter line of the project's own dongle, if it sends them.
@@ -118,9 +121,10 @@ pub struct LiveSession {
     tracks: Vec<Track>,
     manual_roles: Option<Roles>,
     active_roles: Option<Roles>,
-    stream: ThesisStream,
+    stream: WristStream,
     scale: Scale,
     latest: Option<AngleSample>,
+    latest_quality: Option<Quality>,
     flexion: VecDeque<(f64, f64)>,
     own_angles: [VecDeque<(f64, f64)>; 2],
     ignored_packets: u64,
@@ -139,9 +143,10 @@ impl LiveSession {
             tracks: Vec::new(),
             manual_roles: None,
             active_roles: None,
-            stream: ThesisStream::new(ThesisParams::default()),
+            stream: new_stream(&Scale::THESIS),
             scale: Scale::THESIS,
             latest: None,
+            latest_quality: None,
             flexion: VecDeque::new(),
             own_angles: [VecDeque::new(), VecDeque::new()],
             ignored_packets: 0,
@@ -253,18 +258,19 @@ impl LiveSession {
             let time_s = (tracked.time_ms - first) as f64 / 1000.0;
             self.stream
                 .push_hand(sample, time_s, &mut |a| outputs.push(a));
-            if let Some((y, _)) = self.stream.hand.latest() {
-                push_window(&mut self.own_angles[0], (time_s, y));
+            if let Some(e) = self.stream.hand.latest() {
+                push_window(&mut self.own_angles[0], (time_s, e.about_y_deg()));
             }
         } else if packet.id == roles.forearm {
             self.stream.push_forearm(sample, &mut |a| outputs.push(a));
-            if let (Some((y, _)), Some(latest)) = (self.stream.forearm.latest(), self.latest) {
-                push_window(&mut self.own_angles[1], (latest.time_s, y));
+            if let (Some(e), Some(latest)) = (self.stream.forearm.latest(), self.latest) {
+                push_window(&mut self.own_angles[1], (latest.time_s, e.about_y_deg()));
             }
         }
-        for a in outputs {
-            self.latest = Some(a);
-            push_window(&mut self.flexion, (a.time_s, a.flexion_deg));
+        for w in outputs {
+            self.latest = Some(w.angle);
+            self.latest_quality = Some(w.quality);
+            push_window(&mut self.flexion, (w.angle.time_s, w.angle.flexion_deg));
         }
     }
 
@@ -282,8 +288,9 @@ impl LiveSession {
             }),
             _ => None,
         });
-        self.stream = ThesisStream::new(ThesisParams::default());
+        self.stream = new_stream(&self.scale);
         self.latest = None;
+        self.latest_quality = None;
         self.flexion.clear();
         self.own_angles.iter_mut().for_each(VecDeque::clear);
         for t in &mut self.tracks {
@@ -316,8 +323,8 @@ impl LiveSession {
                     }
                 });
                 let own_angle_deg = match role {
-                    Some("hand") => stream.hand.latest().map(|a| a.0),
-                    Some("forearm") => stream.forearm.latest().map(|a| a.0),
+                    Some("hand") => stream.hand.latest().map(|e| e.about_y_deg()),
+                    Some("forearm") => stream.forearm.latest().map(|e| e.about_y_deg()),
                     _ => None,
                 };
                 SensorView {
@@ -339,6 +346,7 @@ impl LiveSession {
             sensors,
             roles,
             latest: self.latest,
+            latest_quality: self.latest_quality,
             malformed: *self.decoder.malformed(),
             ignored_packets: self.ignored_packets,
             dongle: self.decoder.dongle_report(),
@@ -349,6 +357,10 @@ impl LiveSession {
             ],
         }
     }
+}
+
+fn new_stream(scale: &Scale) -> WristStream {
+    WristStream::new(WristParams::default(), wrist::gyro_clip_dps(scale))
 }
 
 /// The light for a sensor last heard `since_ms` ago.

@@ -11,6 +11,7 @@ pub fn LivePage() -> impl IntoView {
     let (show_all, set_show_all) = signal(false);
     let snapshot = controller.snapshot;
     let latest = move || snapshot.with(|s| s.latest);
+    let quality = move || snapshot.with(|s| s.latest_quality);
     let malformed = move || snapshot.with(|s| s.malformed.total());
     let dongle = move || snapshot.with(|s| s.dongle);
     view! {
@@ -46,6 +47,13 @@ pub fn LivePage() -> impl IntoView {
                     {move || latest().map_or("--".to_owned(), |a| format!("{:.1}°", a.flexion_deg))}
                 </span>
                 <span class="muted">"(positive: flexion, negative: extension)"</span>
+                <span
+                    class="live-quality"
+                    data-testid="live-quality"
+                    data-confidence=move || quality().map(|q| format!("{:.2}", q.confidence)).unwrap_or_default()
+                >
+                    {move || quality().map(describe_quality).unwrap_or_default()}
+                </span>
             </div>
             <RecordingBar />
             <AnglePlot snapshot />
@@ -61,6 +69,30 @@ pub fn LivePage() -> impl IntoView {
             </p>
         </section>
     }
+}
+
+/// The latest angle's quality in words: the confidence, and what lowers it.
+fn describe_quality(q: jointlab_fusion::Quality) -> String {
+    let mut notes = Vec::new();
+    if q.saturation {
+        notes.push("gyroscope saturated");
+    }
+    if q.gap {
+        notes.push("packets missing");
+    }
+    if q.disturbance {
+        notes.push("accelerating");
+    }
+    if q.rest {
+        notes.push("at rest");
+    }
+    let settling = if q.confidence < 0.8 { ", settling" } else { "" };
+    let mut text = format!("Confidence {:.0} %{settling}", q.confidence * 100.0);
+    if !notes.is_empty() {
+        text.push_str(" · ");
+        text.push_str(&notes.join(", "));
+    }
+    text
 }
 
 /// The wasm module's linear memory, bytes (for the performance test: it must not keep growing).

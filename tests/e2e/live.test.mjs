@@ -31,7 +31,7 @@ test('a replayed dongle stream: states, angle agreeing with the command line, un
   jointlab('simulate', '--scenario', 'fixed-angle-60', '--seed', '4', '-o', work);
   const recording = join(work, 'fixed-angle-60.rec.csv');
   const offline = new Map(
-    jointlab('angles', recording, '--method', 'thesis')
+    jointlab('angles', recording, '--method', 'best-streaming')
       .trim()
       .split('\n')
       .slice(1)
@@ -47,7 +47,8 @@ test('a replayed dongle stream: states, angle agreeing with the command line, un
   assert.ok(asked.filters.some((f) => f.usbVendorId === 0x2341), 'filters name the Arduino vendor');
   assert.equal(await page.evaluate(() => window.__fakeSerial.baudRate), 115200);
 
-  // Checkpoints past the 4 s drift window: the live angle equals the offline one at its time.
+  // The live view runs the best method's streaming form: at each checkpoint the live angle
+  // equals the command line's at its time (clocks are fitted as the packets come, so not to the bit).
   // Waits of 7 s, then 3 s and 3 s: checkpoints at about 7, 10 and 13 s of a 23 s trial.
   for (const wait of [7000, 3000, 3000]) {
     await page.waitForTimeout(wait);
