@@ -52,6 +52,11 @@ rm -rf "$work"
 echo "== criterion: decode throughput, fusion core"
 cargo bench -p jointlab-protocol --bench decode -- --warm-up-time 1 --measurement-time 5
 cargo bench -p jointlab-fusion --bench thesis -- --warm-up-time 1 --measurement-time 5
+cargo bench -p jointlab-fusion --bench wrist -- --warm-up-time 1 --measurement-time 5
 
 echo "== decode throughput in headless Chromium (wasm)"
 cargo bench -p jointlab-protocol --target wasm32-unknown-unknown --bench decode_wasm
+
+echo "== the wrist method in headless Chromium (wasm)"
+# Building the 10-minute input blocks the page for longer than the runner's default 20 s.
+WASM_BINDGEN_TEST_TIMEOUT=300 cargo bench -p jointlab-fusion --target wasm32-unknown-unknown --bench wrist_wasm

@@ -148,6 +148,47 @@ pub fn run(args: &Args) -> Result<()> {
             }
         }
     }
+    session_drift(args.seed)
+}
+
+/// The 60-minute session: each method's RMSE over the first and the last 10
+/// minutes (drift would make the second larger).
+fn session_drift(seed: u64) -> Result<()> {
+    let scenario = Scenario::by_name("session-60min").context("session-60min scenario")?;
+    let out = Simulator::new(scenario, seed).run_to_end();
+    let truth: Vec<TruthSample> = out
+        .truth
+        .iter()
+        .map(|t| TruthSample {
+            time_s: t.time_s,
+            flexion_deg: t.flexion_deg,
+        })
+        .collect();
+    let roles = Roles::resolve(&out.recording, None, None)
+        .map_err(|e| anyhow::anyhow!("session-60min: {e}"))?;
+    let input = TwoSensorInput::from_recording(&out.recording, roles);
+    let end_s = truth.last().map_or(0.0, |t| t.time_s);
+    println!();
+    println!("| session-60min | method | RMSE first 10 min | RMSE last 10 min | last / first |");
+    println!("| --- | --- | ---: | ---: | ---: |");
+    for method in [Method::Thesis, Method::Best, Method::BestStreaming] {
+        let series = method.run(&input);
+        let window = |from_s: f64, to_s: f64| {
+            let samples: Vec<AngleSample> = series
+                .samples
+                .iter()
+                .filter(|a| (from_s..to_s).contains(&a.time_s))
+                .copied()
+                .collect();
+            score(&samples, &truth, 0.0).rmse_deg
+        };
+        let (first, last) = (window(0.0, 600.0), window(end_s - 600.0, end_s + 1.0));
+        println!(
+            "| session-60min | {} | {first:.2} | {last:.2} | {:.2} |",
+            method.name(),
+            last / first
+        );
+    }
     Ok(())
 }
 

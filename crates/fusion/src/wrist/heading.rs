@@ -9,7 +9,6 @@
 //! strongly the pose constrains the heading (not at all when both long
 //! axes are vertical).
 
-use crate::angles::decompose;
 use glam::DQuat;
 
 /// Axial angle per heading angle (deg per rad) under which a pose is taken
@@ -27,8 +26,15 @@ pub struct HeadingTracker {
     unobserved_s: f64,
 }
 
+/// The axial angle of `forearm^T Rz(delta) hand`, deg: [`crate::angles::decompose`]'s
+/// third angle, from the two matrix entries it needs (the hot path).
 fn axial_deg(forearm: DQuat, hand: DQuat, delta: f64) -> f64 {
-    decompose(forearm.inverse() * DQuat::from_rotation_z(delta) * hand).axial_deg
+    let q = forearm.inverse() * DQuat::from_rotation_z(delta) * hand;
+    let (x, y, z, w) = (q.x, q.y, q.z, q.w);
+    // Row 1 of the rotation matrix: entries (1, 1) and (1, 2).
+    let m11 = 1.0 - 2.0 * (x * x + z * z);
+    let m12 = 2.0 * (y * z - w * x);
+    libm::atan2(-m12, m11).to_degrees()
 }
 
 /// One Newton step towards zero axial angle and its weight; `None` where
@@ -78,6 +84,7 @@ impl HeadingTracker {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::angles::decompose;
 
     #[test]
     fn finds_the_heading_offset_that_removes_the_axial_angle() {
@@ -94,5 +101,16 @@ mod tests {
         );
         let angles = decompose(forearm.inverse() * DQuat::from_rotation_z(delta) * hand);
         assert!((angles.flexion_deg - 30.0).abs() < 1e-6, "{angles:?}");
+    }
+
+    #[test]
+    fn the_fast_axial_angle_is_decomposes() {
+        let forearm = DQuat::from_euler(glam::EulerRot::ZYX, 0.3, -0.7, 1.1);
+        let hand = DQuat::from_euler(glam::EulerRot::XYZ, -0.2, 0.5, 2.0);
+        for delta in [-2.0, 0.0, 0.4, 3.0] {
+            let full =
+                decompose(forearm.inverse() * DQuat::from_rotation_z(delta) * hand).axial_deg;
+            assert!((axial_deg(forearm, hand, delta) - full).abs() < 1e-9);
+        }
     }
 }

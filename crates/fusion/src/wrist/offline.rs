@@ -1,5 +1,6 @@
 //! The wrist method on a whole trial: the streaming form run three times.
-//! A first forward pass learns each gyroscope's bias by the trial's end; a
+//! A first forward pass (the sensors alone) learns each gyroscope's bias by
+//! the trial's end; a
 //! backward pass (time reversed, so the trial's end is its start) starts
 //! from that bias and learns it at the trial's start; a second forward pass
 //! starts from there. The last two are blended sample by sample by their
@@ -8,6 +9,7 @@
 //! the start-up transient and the recovery after a clipped burst mostly
 //! disappear, and neither pass starts with an unknown bias.
 
+use super::sensor::SensorTracker;
 use super::stream::{WristSample, WristStream};
 use super::WristParams;
 use crate::angles::wrap_180;
@@ -29,7 +31,7 @@ pub fn run_streaming(input: &TwoSensorInput, params: &WristParams) -> Vec<WristS
 
 /// The offline form.
 pub fn run(input: &TwoSensorInput, params: &WristParams) -> AngleSeries {
-    let (_, end_biases) = pass(input, params, Direction::Forward, [DVec3::ZERO; 2]);
+    let end_biases = end_biases(input, params);
     let (backward, start_biases) = pass(input, params, Direction::Backward, end_biases.map(|b| -b));
     let (forward, _) = pass(input, params, Direction::Forward, start_biases.map(|b| -b));
     let mut series = AngleSeries {
@@ -52,6 +54,20 @@ pub fn run(input: &TwoSensorInput, params: &WristParams) -> AngleSeries {
         });
     }
     series
+}
+
+/// Each gyroscope's bias at the trial's end, from a forward pass of the
+/// sensors alone (no pairing needed for that).
+fn end_biases(input: &TwoSensorInput, params: &WristParams) -> [DVec3; 2] {
+    let clip_dps = super::gyro_clip_dps(&input.scale);
+    [&input.hand, &input.forearm].map(|series| {
+        let mut tracker = SensorTracker::new(*params, clip_dps);
+        for k in 0..series.len() {
+            tracker.push(series.stream_sample(k), 0.0, &mut |_| {});
+        }
+        tracker.flush(&mut |_| {});
+        tracker.bias_rad_s()
+    })
 }
 
 /// One pass from the given [hand, forearm] gyroscope biases (rad/s, in the
