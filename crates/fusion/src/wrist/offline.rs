@@ -26,14 +26,24 @@ enum Direction {
 
 /// The streaming form over the whole trial, in arrival order.
 pub fn run_streaming(input: &TwoSensorInput, params: &WristParams) -> Vec<WristSample> {
-    pass(input, params, Direction::Forward, [DVec3::ZERO; 2]).0
+    pass(input, params, Direction::Forward, None).0
 }
 
 /// The offline form.
 pub fn run(input: &TwoSensorInput, params: &WristParams) -> AngleSeries {
     let end_biases = end_biases(input, params);
-    let (backward, start_biases) = pass(input, params, Direction::Backward, end_biases.map(|b| -b));
-    let (forward, _) = pass(input, params, Direction::Forward, start_biases.map(|b| -b));
+    let (backward, start_biases) = pass(
+        input,
+        params,
+        Direction::Backward,
+        Some(end_biases.map(|b| -b)),
+    );
+    let (forward, _) = pass(
+        input,
+        params,
+        Direction::Forward,
+        Some(start_biases.map(|b| -b)),
+    );
     let mut series = AngleSeries {
         samples: Vec::with_capacity(forward.len()),
         quality: Vec::with_capacity(forward.len()),
@@ -70,23 +80,25 @@ fn end_biases(input: &TwoSensorInput, params: &WristParams) -> [DVec3; 2] {
     })
 }
 
-/// One pass from the given [hand, forearm] gyroscope biases (rad/s, in the
-/// pass's own time direction): its outputs in hand-sample order and the
+/// One pass, from the given [hand, forearm] gyroscope biases when known
+/// (rad/s, in the pass's own time direction): its outputs in hand-sample order and the
 /// biases it ends with. Backwards, time runs from the end: times negated,
 /// rates negated, the same filter.
 fn pass(
     input: &TwoSensorInput,
     params: &WristParams,
     direction: Direction,
-    initial_biases: [DVec3; 2],
+    initial_biases: Option<[DVec3; 2]>,
 ) -> (Vec<WristSample>, [DVec3; 2]) {
     let (hand, forearm) = (&input.hand, &input.forearm);
     if hand.is_empty() || forearm.is_empty() {
-        return (Vec::new(), initial_biases);
+        return (Vec::new(), initial_biases.unwrap_or([DVec3::ZERO; 2]));
     }
     let clip_dps = super::gyro_clip_dps(&input.scale);
-    let mut stream = WristStream::new(*params, clip_dps)
-        .with_initial_biases(initial_biases[0], initial_biases[1]);
+    let mut stream = WristStream::new(*params, clip_dps);
+    if let Some([hand_bias, forearm_bias]) = initial_biases {
+        stream = stream.with_initial_biases(hand_bias, forearm_bias);
+    }
     let times: Vec<f64> = input.hand_time_s().collect();
     let mut out = Vec::with_capacity(hand.len());
     let take = |series: &SensorSeries, k: usize| {

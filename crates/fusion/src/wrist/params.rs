@@ -5,10 +5,15 @@ use crate::vqf::VqfParams;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WristParams {
-    /// Each sensor's VQF. The MPU-9150's gyroscope offsets reach several
-    /// deg/s, beyond the reference's 2 deg/s bias clip, which would keep
-    /// rest from ever being detected: 6 deg/s here.
+    /// Each sensor's VQF. The MPU-9150's gyroscope offsets reach 20 deg/s
+    /// (its data sheet's zero-rate tolerance), far beyond the reference's
+    /// 2 deg/s bias clip, which would also keep rest from ever being
+    /// detected; and with no still start the bias must be learnt in motion,
+    /// so its initial uncertainty is 3 deg/s rather than 0.5.
     pub vqf: VqfParams,
+    /// The bias's initial uncertainty when a pass starts from a bias an
+    /// earlier pass learnt (the offline form), deg/s.
+    pub seeded_bias_sigma_dps: f64,
     /// The inclination correction's time constant while the accelerometer
     /// can be trusted more than usual (at rest, where it reads gravity
     /// alone; in the first seconds; after a saturation), s.
@@ -45,9 +50,11 @@ impl Default for WristParams {
     fn default() -> Self {
         Self {
             vqf: VqfParams {
-                bias_clip_dps: 6.0,
+                bias_clip_dps: 20.0,
+                bias_sigma_init_dps: 3.0,
                 ..VqfParams::default()
             },
+            seeded_bias_sigma_dps: 0.5,
             fast_tau_acc_s: 0.2,
             fast_max_rate_dps: 30.0,
             warmup_s: 3.0,

@@ -61,8 +61,8 @@ pub struct SensorTracker {
     last_trouble_ms: Option<f64>,
     ready: Vec<Timed>,
     latest: Option<SensorEstimate>,
-    /// The gyroscope bias VQF starts from, rad/s.
-    initial_bias_rad_s: DVec3,
+    /// The gyroscope bias VQF starts from, rad/s, when known.
+    initial_bias_rad_s: Option<DVec3>,
 }
 
 impl SensorTracker {
@@ -80,14 +80,14 @@ impl SensorTracker {
             last_trouble_ms: None,
             ready: Vec::new(),
             latest: None,
-            initial_bias_rad_s: DVec3::ZERO,
+            initial_bias_rad_s: None,
         }
     }
 
     /// Starts VQF from a known gyroscope bias (rad/s) instead of zero: the
     /// offline form's later passes start from what an earlier pass learnt.
     pub fn with_initial_bias(mut self, bias_rad_s: DVec3) -> Self {
-        self.initial_bias_rad_s = bias_rad_s;
+        self.initial_bias_rad_s = Some(bias_rad_s);
         self
     }
 
@@ -165,9 +165,14 @@ impl SensorTracker {
         self.first_own_ms = first.sample.own_ms;
         self.last_own_ms = first.sample.own_ms;
         let mut vqf = Vqf::new(self.params.vqf, self.interval_ms / 1000.0);
-        let mut state = *vqf.state();
-        state.bias_rad_s = self.initial_bias_rad_s;
-        vqf.set_state(state);
+        if let Some(bias) = self.initial_bias_rad_s {
+            let mut state = *vqf.state();
+            state.bias_rad_s = bias;
+            // VQF keeps variances in (0.01 deg/s)^2.
+            let variance = (self.params.seeded_bias_sigma_dps * 100.0).powi(2);
+            state.bias_p = glam::DMat3::from_diagonal(DVec3::splat(variance));
+            vqf.set_state(state);
+        }
         self.vqf = Some(vqf);
         let held = core::mem::take(&mut self.startup);
         for t in held {
