@@ -75,6 +75,11 @@ impl HeadingTracker {
         *delta
     }
 
+    /// The heading offset, rad, once the first sample has set it.
+    pub fn delta_rad(&self) -> Option<f64> {
+        self.delta_rad
+    }
+
     /// 0 to 1: falls while poses leave the heading unconstrained.
     pub fn confidence(&self) -> f64 {
         libm::exp(-self.unobserved_s / UNOBSERVED_S)

@@ -13,16 +13,23 @@
 //! | [`declip`] | rebuilding a gyroscope's clipped peaks |
 //! | [`sensor`] | one sensor's orientation and flags |
 //! | [`heading`] | the relative heading from the 2-DoF constraint |
+//! | [`mounting`] | how each sensor sits on its segment (nominal: as the contract mounts them) |
+//! | [`combine`] | a pair of sensor estimates to the output sample |
+//! | [`axes`] | the joint's axes from the motion itself (automatic axis calibration) |
 //! | [`stream`] | the causal form (the live view's) |
 //! | [`offline`] | the whole-trial form: forward and backward passes blended |
 
+pub mod axes;
+pub mod combine;
 pub mod declip;
 pub mod heading;
+pub mod mounting;
 pub mod offline;
 pub mod params;
 pub mod sensor;
 pub mod stream;
 
+pub use mounting::Mounting;
 pub use offline::{run, run_streaming};
 pub use params::WristParams;
 pub use stream::{WristSample, WristStream};

@@ -1,15 +1,22 @@
-//! The wrist method on a whole trial: the streaming form run three times.
-//! A first forward pass (the sensors alone) learns each gyroscope's bias by
-//! the trial's end; a
-//! backward pass (time reversed, so the trial's end is its start) starts
-//! from that bias and learns it at the trial's start; a second forward pass
-//! starts from there. The last two are blended sample by sample by their
-//! confidence. Each pass is weakest where it has just started or just come
-//! out of a gap or a saturation; the other is then usually at its best, so
-//! the start-up transient and the recovery after a clipped burst mostly
-//! disappear, and neither pass starts with an unknown bias.
+//! The wrist method on a whole trial. Each sensor's estimator runs three
+//! times: forwards to learn its gyroscope's bias by the trial's end;
+//! backwards in time (the trial's end is its start) from that bias, which
+//! learns the bias at the trial's start; and forwards again from there.
+//! The last two are paired with the other sensor (interpolated at each hand
+//! sample, looking both ways), combined ([`super::combine`]) and blended
+//! sample by sample by their confidence: each pass is weakest where it has
+//! just started or come out of a gap or a saturation, where the other is
+//! usually at its best, and neither starts with an unknown bias.
+//!
+//! Between pairing and combining, the joint's axes are fitted to the
+//! motion ([`super::axes`]): from the nominal mounting for `best` (sensors
+//! placed roughly as the contract says), from every direction for an
+//! unknown mounting. An estimate the motion did not show is not used.
 
-use super::sensor::SensorTracker;
+use super::axes::{self, AxisEstimate, AxisParams, AxisSample};
+use super::combine::{Combiner, ForearmAt};
+use super::mounting::Mounting;
+use super::sensor::{SensorEstimate, SensorTracker};
 use super::stream::{WristSample, WristStream};
 use super::WristParams;
 use crate::angles::wrap_180;
@@ -17,6 +24,17 @@ use crate::input::{SensorSeries, StreamSample, TwoSensorInput};
 use crate::output::{AngleSeries, Quality};
 use alloc::vec::Vec;
 use glam::DVec3;
+
+/// Where the axis fit starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AxisSearch {
+    /// Keep the nominal mounting.
+    None,
+    /// From the nominal mounting (sensors misplaced by up to about 20 deg).
+    Nominal,
+    /// From every direction (a mounting that is not known at all).
+    Any,
+}
 
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Direction {
@@ -26,36 +44,82 @@ enum Direction {
 
 /// The streaming form over the whole trial, in arrival order.
 pub fn run_streaming(input: &TwoSensorInput, params: &WristParams) -> Vec<WristSample> {
-    pass(input, params, Direction::Forward, None).0
+    let (hand, forearm) = (&input.hand, &input.forearm);
+    if hand.is_empty() || forearm.is_empty() {
+        return Vec::new();
+    }
+    let mut stream = WristStream::new(*params, super::gyro_clip_dps(&input.scale));
+    let times: Vec<f64> = input.hand_time_s().collect();
+    let mut out = Vec::with_capacity(hand.len());
+    for (is_hand, k) in merged_order(hand, forearm) {
+        if is_hand {
+            stream.push_hand(hand.stream_sample(k), times[k], &mut |w| out.push(w));
+        } else {
+            stream.push_forearm(forearm.stream_sample(k), &mut |w| out.push(w));
+        }
+    }
+    stream.flush(&mut |w| out.push(w));
+    out
 }
 
-/// The offline form.
+/// The offline form, the axes fitted from the nominal mounting (`best`).
 pub fn run(input: &TwoSensorInput, params: &WristParams) -> AngleSeries {
-    let end_biases = end_biases(input, params);
-    let (backward, start_biases) = pass(
+    run_with_axes(input, params, AxisSearch::Nominal).0
+}
+
+/// The offline form with the chosen axis fit; also the fit (`None` when
+/// not searched or the trial is empty).
+pub fn run_with_axes(
+    input: &TwoSensorInput,
+    params: &WristParams,
+    search: AxisSearch,
+) -> (AngleSeries, Option<AxisEstimate>) {
+    if input.hand.is_empty() || input.forearm.is_empty() {
+        return (AngleSeries::default(), None);
+    }
+    let end_biases = sensor_pass(input, params, Direction::Forward, None).biases;
+    let backward = sensor_pass(
         input,
         params,
         Direction::Backward,
         Some(end_biases.map(|b| -b)),
     );
-    let (forward, _) = pass(
+    let forward = sensor_pass(
         input,
         params,
         Direction::Forward,
-        Some(start_biases.map(|b| -b)),
+        Some(backward.biases.map(|b| -b)),
     );
+    let forward_pairs = forward.pairs();
+    let backward_pairs = backward.pairs();
+    let fit = match search {
+        AxisSearch::None => None,
+        AxisSearch::Nominal => Some(fit_axes(&forward_pairs, params, &[Mounting::NOMINAL])),
+        AxisSearch::Any => Some(fit_axes(&forward_pairs, params, &candidate_mountings())),
+    };
+    let mounting = fit
+        .filter(|f| f.identified)
+        .map_or(Mounting::NOMINAL, |f| f.mounting);
+    let forward = combine_all(&forward_pairs, params, mounting);
+    let mut backward = combine_all(&backward_pairs, params, mounting);
+    backward.reverse();
+    (blend(&forward, &backward), fit)
+}
+
+/// The two passes blended by confidence.
+fn blend(forward: &[WristSample], backward: &[WristSample]) -> AngleSeries {
     let mut series = AngleSeries {
         samples: Vec::with_capacity(forward.len()),
         quality: Vec::with_capacity(forward.len()),
     };
-    for (f, b) in forward.iter().zip(&backward) {
+    for (f, b) in forward.iter().zip(backward) {
         let (wf, wb) = (f.quality.confidence + 1e-6, b.quality.confidence + 1e-6);
         // The passes unwrap from opposite ends: bring the backward one to the forward one's turn.
         let flexion_b = f.angle.flexion_deg + wrap_180(b.angle.flexion_deg - f.angle.flexion_deg);
-        let blend = |x: f64, y: f64| (wf * x + wb * y) / (wf + wb);
+        let mix = |x: f64, y: f64| (wf * x + wb * y) / (wf + wb);
         let mut angle = f.angle;
-        angle.flexion_deg = blend(f.angle.flexion_deg, flexion_b);
-        angle.deviation_deg = blend(f.angle.deviation_deg, b.angle.deviation_deg);
+        angle.flexion_deg = mix(f.angle.flexion_deg, flexion_b);
+        angle.deviation_deg = mix(f.angle.deviation_deg, b.angle.deviation_deg);
         series.samples.push(angle);
         series.quality.push(Quality {
             rest: f.quality.rest || b.quality.rest,
@@ -66,75 +130,180 @@ pub fn run(input: &TwoSensorInput, params: &WristParams) -> AngleSeries {
     series
 }
 
-/// Each gyroscope's bias at the trial's end, from a forward pass of the
-/// sensors alone (no pairing needed for that).
-fn end_biases(input: &TwoSensorInput, params: &WristParams) -> [DVec3; 2] {
-    let clip_dps = super::gyro_clip_dps(&input.scale);
-    [&input.hand, &input.forearm].map(|series| {
-        let mut tracker = SensorTracker::new(*params, clip_dps);
-        for k in 0..series.len() {
-            tracker.push(series.stream_sample(k), 0.0, &mut |_| {});
-        }
-        tracker.flush(&mut |_| {});
-        tracker.bias_rad_s()
-    })
+/// Both sensors' estimates from one pass, each in its own time order.
+struct SensorPass {
+    hand: Vec<SensorEstimate>,
+    forearm: Vec<SensorEstimate>,
+    /// [hand, forearm] biases at the pass's end, rad/s (pass time direction).
+    biases: [DVec3; 2],
 }
 
-/// One pass, from the given [hand, forearm] gyroscope biases when known
-/// (rad/s, in the pass's own time direction): its outputs in hand-sample order and the
-/// biases it ends with. Backwards, time runs from the end: times negated,
-/// rates negated, the same filter.
-fn pass(
+impl SensorPass {
+    /// The forearm at each hand estimate (interpolated between the
+    /// estimates around it on the common time base; held at the ends).
+    fn pairs(&self) -> Vec<(SensorEstimate, ForearmAt)> {
+        let forearm = &self.forearm;
+        let mut next = 0;
+        self.hand
+            .iter()
+            .map(|h| {
+                while next < forearm.len() && forearm[next].aligned_ms < h.aligned_ms {
+                    next += 1;
+                }
+                let at = match next {
+                    0 => ForearmAt::from_estimate(&forearm[0], forearm[0].orientation),
+                    _ if next == forearm.len() => {
+                        let last = &forearm[next - 1];
+                        ForearmAt::from_estimate(last, last.orientation)
+                    }
+                    _ => {
+                        let (a, b) = (&forearm[next - 1], &forearm[next]);
+                        let f = if b.aligned_ms > a.aligned_ms {
+                            (h.aligned_ms - a.aligned_ms) / (b.aligned_ms - a.aligned_ms)
+                        } else {
+                            1.0
+                        };
+                        ForearmAt::between(a, b, f)
+                    }
+                };
+                (*h, at)
+            })
+            .collect()
+    }
+}
+
+/// Each sensor's estimator over its series in the given direction, from
+/// the given [hand, forearm] biases when known. Backwards, time runs from
+/// the end: times negated, rates negated, the same filter.
+fn sensor_pass(
     input: &TwoSensorInput,
     params: &WristParams,
     direction: Direction,
     initial_biases: Option<[DVec3; 2]>,
-) -> (Vec<WristSample>, [DVec3; 2]) {
-    let (hand, forearm) = (&input.hand, &input.forearm);
-    if hand.is_empty() || forearm.is_empty() {
-        return (Vec::new(), initial_biases.unwrap_or([DVec3::ZERO; 2]));
-    }
+) -> SensorPass {
     let clip_dps = super::gyro_clip_dps(&input.scale);
-    let mut stream = WristStream::new(*params, clip_dps);
-    if let Some([hand_bias, forearm_bias]) = initial_biases {
-        stream = stream.with_initial_biases(hand_bias, forearm_bias);
-    }
     let times: Vec<f64> = input.hand_time_s().collect();
-    let mut out = Vec::with_capacity(hand.len());
-    let take = |series: &SensorSeries, k: usize| {
-        let s = series.stream_sample(k);
+    let run = |series: &SensorSeries, initial: Option<DVec3>, times: Option<&[f64]>| {
+        let mut tracker = SensorTracker::new(*params, clip_dps);
+        if let Some(bias) = initial {
+            tracker = tracker.with_initial_bias(bias);
+        }
+        let mut out = Vec::with_capacity(series.len());
+        let mut feed = |k: usize| {
+            let time_s = times.map_or(0.0, |t| t[k]);
+            tracker.push(take(series, k, direction), time_s, &mut |e| out.push(e));
+        };
         match direction {
-            Direction::Forward => s,
-            // A gyroscope sample is the rate over the interval that ends at
-            // it: going backwards, the step that arrives at sample k is
-            // turned by sample k + 1's rate.
-            Direction::Backward => StreamSample {
-                own_ms: -s.own_ms,
-                aligned_ms: -s.aligned_ms,
-                gyro_dps: series.gyro_dps[(k + 1).min(series.len() - 1)].map(|v| -v),
-                ..s
-            },
+            Direction::Forward => (0..series.len()).for_each(&mut feed),
+            Direction::Backward => (0..series.len()).rev().for_each(&mut feed),
         }
+        tracker.flush(&mut |e| out.push(e));
+        (out, tracker.bias_rad_s())
     };
-    // Both streams merged by their common time base.
-    let order = merged_order(hand, forearm);
-    let mut feed = |&(is_hand, k): &(bool, usize)| {
-        if is_hand {
-            stream.push_hand(take(hand, k), times[k], &mut |w| out.push(w));
-        } else {
-            stream.push_forearm(take(forearm, k), &mut |w| out.push(w));
-        }
-    };
+    let (hand, hand_bias) = run(&input.hand, initial_biases.map(|b| b[0]), Some(&times));
+    let (forearm, forearm_bias) = run(&input.forearm, initial_biases.map(|b| b[1]), None);
+    SensorPass {
+        hand,
+        forearm,
+        biases: [hand_bias, forearm_bias],
+    }
+}
+
+/// Sample `k` as the pass in `direction` takes it.
+fn take(series: &SensorSeries, k: usize, direction: Direction) -> StreamSample {
+    let s = series.stream_sample(k);
     match direction {
-        Direction::Forward => order.iter().for_each(&mut feed),
-        Direction::Backward => order.iter().rev().for_each(&mut feed),
+        Direction::Forward => s,
+        // A gyroscope sample is the rate over the interval that ends at it:
+        // going backwards, the step that arrives at sample k is turned by
+        // sample k + 1's rate.
+        Direction::Backward => StreamSample {
+            own_ms: -s.own_ms,
+            aligned_ms: -s.aligned_ms,
+            gyro_dps: series.gyro_dps[(k + 1).min(series.len() - 1)].map(|v| -v),
+            ..s
+        },
     }
-    stream.flush(&mut |w| out.push(w));
-    if direction == Direction::Backward {
-        out.reverse();
+}
+
+/// The pairs combined in order.
+fn combine_all(
+    pairs: &[(SensorEstimate, ForearmAt)],
+    params: &WristParams,
+    mounting: Mounting,
+) -> Vec<WristSample> {
+    let mut combiner = Combiner::new(*params, mounting);
+    pairs.iter().map(|(h, f)| combiner.combine(h, f)).collect()
+}
+
+/// Samples used by the axis fit: about 20 a second, confident ones.
+const AXIS_FIT_STRIDE_MS: f64 = 50.0;
+
+/// The axis fit from each of `starts`, the best kept; from a nominal start
+/// a second round re-tracks the heading with the axes found.
+fn fit_axes(
+    pairs: &[(SensorEstimate, ForearmAt)],
+    params: &WristParams,
+    starts: &[Mounting],
+) -> AxisEstimate {
+    let axis_params = AxisParams::default();
+    let subsample = |mounting: Mounting| -> Vec<AxisSample> {
+        let mut combiner = Combiner::new(*params, mounting);
+        let mut next_ms = f64::NEG_INFINITY;
+        let mut samples = Vec::new();
+        for (h, f) in pairs {
+            let out = combiner.combine(h, f);
+            if h.own_ms >= next_ms && out.quality.confidence > 0.5 {
+                next_ms = h.own_ms + AXIS_FIT_STRIDE_MS;
+                samples.push(AxisSample {
+                    time_s: h.own_ms / 1000.0,
+                    forearm: f.orientation,
+                    hand: h.orientation,
+                    heading_rad: combiner.heading_rad().unwrap_or(0.0),
+                });
+            }
+        }
+        samples
+    };
+    let mut best: Option<AxisEstimate> = None;
+    for &start in starts {
+        let first = axes::estimate(&subsample(start), start, &axis_params);
+        // The heading tracked with the new axes starts the knots closer.
+        let second = axes::estimate(&subsample(first.mounting), first.mounting, &axis_params);
+        let better = |a: &AxisEstimate, b: &AxisEstimate| {
+            (a.identified, -a.residual_deg) > (b.identified, -b.residual_deg)
+        };
+        if best.as_ref().is_none_or(|b| better(&second, b)) {
+            best = Some(second);
+        }
     }
-    let biases = [stream.hand.bias_rad_s(), stream.forearm.bias_rad_s()];
-    (out, biases)
+    best.expect("at least one start")
+}
+
+/// Starting mountings for an unknown mounting: each sensor's joint axis
+/// along one of 13 directions (the cube's axes, face and body diagonals;
+/// a sign is no matter, the fit turns it), every combination.
+fn candidate_mountings() -> Vec<Mounting> {
+    let mut directions = Vec::new();
+    for x in -1i8..=1 {
+        for y in -1i8..=1 {
+            for z in -1i8..=1 {
+                let v = DVec3::new(x as f64, y as f64, z as f64);
+                // One of each ± pair: the first non-zero component positive.
+                let first = [x, y, z].into_iter().find(|&c| c != 0);
+                if first == Some(1) {
+                    directions.push(v.normalize());
+                }
+            }
+        }
+    }
+    let mut out = Vec::with_capacity(directions.len() * directions.len());
+    for &j1 in &directions {
+        for &j2 in &directions {
+            out.push(Mounting::from_axes(j1, j2));
+        }
+    }
+    out
 }
 
 /// (is hand, index) for every sample, in order of the common time base.

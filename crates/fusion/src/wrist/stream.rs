@@ -4,10 +4,10 @@
 //! forearm is carried forward by its own rate) plus, around a clipped
 //! gyroscope peak, the time to bridge it (at most `declip_max_s`).
 
-use super::heading::HeadingTracker;
+use super::combine::{Combiner, ForearmAt};
+use super::mounting::Mounting;
 use super::sensor::{SensorEstimate, SensorTracker};
 use super::WristParams;
-use crate::angles::{decompose, Unwrapper};
 use crate::input::StreamSample;
 use crate::output::{AngleSample, Quality};
 use alloc::collections::VecDeque;
@@ -26,16 +26,6 @@ const FOREARM_KEPT: usize = 256;
 /// Hand estimates held at most while no forearm estimate exists at all.
 const MAX_WAITING_UNPAIRED: usize = 50;
 
-/// The forearm at a hand sample's instant.
-struct ForearmAt {
-    orientation: DQuat,
-    rest: bool,
-    disturbed: bool,
-    saturated: bool,
-    gap: bool,
-    confidence: f64,
-}
-
 #[derive(Clone, Debug)]
 pub struct WristStream {
     params: WristParams,
@@ -45,24 +35,25 @@ pub struct WristStream {
     waiting: VecDeque<SensorEstimate>,
     /// Recent forearm estimates, oldest first.
     forearm_recent: VecDeque<SensorEstimate>,
-    heading: HeadingTracker,
-    flexion: Unwrapper,
-    last_paired_own_ms: Option<f64>,
+    combiner: Combiner,
     scratch: Vec<SensorEstimate>,
 }
 
 impl WristStream {
-    /// `clip_dps`: the gyroscopes' full scale.
+    /// `clip_dps`: the gyroscopes' full scale; the sensors as the contract mounts them.
     pub fn new(params: WristParams, clip_dps: f64) -> Self {
+        Self::with_mounting(params, clip_dps, Mounting::NOMINAL)
+    }
+
+    /// With the sensors mounted as `mounting` says (an axis calibration's result).
+    pub fn with_mounting(params: WristParams, clip_dps: f64, mounting: Mounting) -> Self {
         Self {
             params,
             hand: SensorTracker::new(params, clip_dps),
             forearm: SensorTracker::new(params, clip_dps),
             waiting: VecDeque::new(),
             forearm_recent: VecDeque::new(),
-            heading: HeadingTracker::default(),
-            flexion: Unwrapper::default(),
-            last_paired_own_ms: None,
+            combiner: Combiner::new(params, mounting),
             scratch: Vec::new(),
         }
     }
@@ -131,7 +122,7 @@ impl WristStream {
                 return;
             };
             self.waiting.pop_front();
-            out(self.combine(&hand, &forearm));
+            out(self.combiner.combine(&hand, &forearm));
         }
     }
 
@@ -142,10 +133,10 @@ impl WristStream {
         let t = hand.aligned_ms;
         let next = self.forearm_recent.iter().position(|f| f.aligned_ms >= t);
         match next {
-            Some(0) => Some(at_estimate(
-                &self.forearm_recent[0],
-                self.forearm_recent[0].orientation,
-            )),
+            Some(0) => {
+                let first = &self.forearm_recent[0];
+                Some(ForearmAt::from_estimate(first, first.orientation))
+            }
             Some(j) => {
                 // Later hand samples never need what lies before `j - 1`.
                 self.forearm_recent.drain(..j - 1);
@@ -155,64 +146,19 @@ impl WristStream {
                 } else {
                     1.0
                 };
-                let mut at = at_estimate(b, a.orientation.slerp(b.orientation, f));
-                at.saturated |= a.saturated;
-                at.rest &= a.rest;
-                at.confidence = at.confidence.min(a.confidence);
-                Some(at)
+                Some(ForearmAt::between(a, b, f))
             }
             None if carry => {
                 let last = self.forearm_recent.back()?;
                 let ahead_s = ((t - last.aligned_ms) / 1000.0).min(self.params.forearm_wait_s);
                 let turn = last.rate_rad_s * ahead_s;
                 let orientation = (last.orientation * DQuat::from_scaled_axis(turn)).normalize();
-                let mut at = at_estimate(last, orientation);
+                let mut at = ForearmAt::from_estimate(last, orientation);
                 at.gap |=
                     t - last.aligned_ms > self.params.gap_intervals * self.forearm.interval_ms();
                 Some(at)
             }
             None => None,
         }
-    }
-
-    fn combine(&mut self, hand: &SensorEstimate, forearm: &ForearmAt) -> WristSample {
-        let dt_s = self
-            .last_paired_own_ms
-            .map_or(0.0, |ms| ((hand.own_ms - ms) / 1000.0).max(0.0));
-        self.last_paired_own_ms = Some(hand.own_ms);
-        let delta = self.heading.update(
-            forearm.orientation,
-            hand.orientation,
-            dt_s,
-            self.params.heading_tau_s,
-        );
-        let angles = decompose(
-            forearm.orientation.inverse() * DQuat::from_rotation_z(delta) * hand.orientation,
-        );
-        WristSample {
-            angle: AngleSample {
-                time_s: hand.time_s,
-                flexion_deg: self.flexion.unwrap(angles.flexion_deg),
-                deviation_deg: angles.deviation_deg,
-            },
-            quality: Quality {
-                rest: hand.rest && forearm.rest,
-                disturbance: hand.disturbed || forearm.disturbed,
-                gap: hand.gap || forearm.gap,
-                saturation: hand.saturated || forearm.saturated,
-                confidence: hand.confidence * forearm.confidence * self.heading.confidence(),
-            },
-        }
-    }
-}
-
-fn at_estimate(e: &SensorEstimate, orientation: DQuat) -> ForearmAt {
-    ForearmAt {
-        orientation,
-        rest: e.rest,
-        disturbed: e.disturbed,
-        saturated: e.saturated,
-        gap: e.gap,
-        confidence: e.confidence,
     }
 }

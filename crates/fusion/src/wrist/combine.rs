@@ -1,0 +1,104 @@
+//! From a pair of sensor estimates at one hand sample to the output: the
+//! mounting applied (sensor frames to the joint's frames), the relative
+//! heading from the 2-DoF constraint ([`super::heading`]), the contract's
+//! decomposition with flexion unwrapped, and the sample's quality. Shared
+//! by the streaming and the offline forms; each pairs the sensors its own
+//! way and hands the pairs here in time order.
+
+use super::heading::HeadingTracker;
+use super::mounting::Mounting;
+use super::sensor::SensorEstimate;
+use super::stream::WristSample;
+use super::WristParams;
+use crate::angles::{decompose, Unwrapper};
+use crate::output::{AngleSample, Quality};
+use glam::DQuat;
+
+/// The forearm at a hand sample's instant (interpolated or carried).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForearmAt {
+    /// Sensor to the 6-axis earth frame.
+    pub orientation: DQuat,
+    pub rest: bool,
+    pub disturbed: bool,
+    pub saturated: bool,
+    pub gap: bool,
+    pub confidence: f64,
+}
+
+impl ForearmAt {
+    /// Estimate `e`'s flags with an orientation of the caller's.
+    pub fn from_estimate(e: &SensorEstimate, orientation: DQuat) -> Self {
+        Self {
+            orientation,
+            rest: e.rest,
+            disturbed: e.disturbed,
+            saturated: e.saturated,
+            gap: e.gap,
+            confidence: e.confidence,
+        }
+    }
+
+    /// Between estimates `a` and `b`, a fraction `f` of the way.
+    pub fn between(a: &SensorEstimate, b: &SensorEstimate, f: f64) -> Self {
+        let mut at = Self::from_estimate(b, a.orientation.slerp(b.orientation, f));
+        at.saturated |= a.saturated;
+        at.rest &= a.rest;
+        at.confidence = at.confidence.min(a.confidence);
+        at
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Combiner {
+    params: WristParams,
+    mounting: Mounting,
+    heading: HeadingTracker,
+    flexion: Unwrapper,
+    last_own_ms: Option<f64>,
+}
+
+impl Combiner {
+    pub fn new(params: WristParams, mounting: Mounting) -> Self {
+        Self {
+            params,
+            mounting,
+            heading: HeadingTracker::default(),
+            flexion: Unwrapper::default(),
+            last_own_ms: None,
+        }
+    }
+
+    /// The heading offset now, rad.
+    pub fn heading_rad(&self) -> Option<f64> {
+        self.heading.delta_rad()
+    }
+
+    pub fn combine(&mut self, hand: &SensorEstimate, forearm: &ForearmAt) -> WristSample {
+        let dt_s = self
+            .last_own_ms
+            .map_or(0.0, |ms| ((hand.own_ms - ms) / 1000.0).abs());
+        self.last_own_ms = Some(hand.own_ms);
+        let forearm_joint = forearm.orientation * self.mounting.forearm;
+        let hand_joint = hand.orientation * self.mounting.hand;
+        let delta = self
+            .heading
+            .update(forearm_joint, hand_joint, dt_s, self.params.heading_tau_s);
+        let angles =
+            decompose(forearm_joint.inverse() * DQuat::from_rotation_z(delta) * hand_joint);
+        WristSample {
+            angle: AngleSample {
+                time_s: hand.time_s,
+                flexion_deg: self.flexion.unwrap(angles.flexion_deg),
+                deviation_deg: angles.deviation_deg,
+            },
+            quality: Quality {
+                rest: hand.rest && forearm.rest,
+                disturbance: hand.disturbed || forearm.disturbed,
+                gap: hand.gap || forearm.gap,
+                saturation: hand.saturated || forearm.saturated,
+                confidence: hand.confidence * forearm.confidence * self.heading.confidence(),
+            },
+        }
+    }
+}
