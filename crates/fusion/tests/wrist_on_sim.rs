@@ -3,6 +3,7 @@
 //! poor radio link, and the streaming form beside the offline one.
 
 use jointlab_fusion::evaluate::{score, Scores, TruthSample};
+use jointlab_fusion::wrist::{self, AxisSearch, WristParams};
 use jointlab_fusion::{AngleSeries, Method, Roles, TwoSensorInput};
 use jointlab_sim::scenario::Setup;
 use jointlab_sim::{Output, Scenario, Simulator};
@@ -158,4 +159,53 @@ fn a_poor_link_and_a_jittery_clock_cost_little_and_gaps_are_flagged() {
     );
     let gaps = series.quality.iter().filter(|q| q.gap).count();
     assert!(gaps > 100, "{gaps} samples after a gap");
+}
+
+#[test]
+fn misplaced_sensors_are_corrected_by_the_axis_fit_up_to_the_unseeable_offset() {
+    let out = simulate("free-wrist-misplaced", |_| {});
+    let roles = Roles::resolve(&out.recording, None, None).unwrap();
+    let input = TwoSensorInput::from_recording(&out.recording, roles);
+    let (_, fit) = wrist::run_with_axes(&input, &WristParams::default(), AxisSearch::Nominal);
+    let fit = fit.unwrap();
+    assert!(fit.identified, "{fit:?}");
+    let (series, best) = run(&out, Method::Best, 0.0);
+    // What is left is a constant: the forearm sensor's turn about the
+    // flexion axis itself, which no motion shows.
+    assert!(
+        best.rmse_offset_free_deg <= 2.0,
+        "{:.2}",
+        best.rmse_offset_free_deg
+    );
+    let nominal = wrist::run_with_axes(&input, &WristParams::default(), AxisSearch::None).0;
+    let truth: Vec<TruthSample> = out
+        .truth
+        .iter()
+        .map(|t| TruthSample {
+            time_s: t.time_s,
+            flexion_deg: t.flexion_deg,
+        })
+        .collect();
+    let without_fit = score(&nominal.samples, &truth, 0.0);
+    assert!(
+        best.rmse_offset_free_deg * 2.0 < without_fit.rmse_offset_free_deg,
+        "{:.2} with the fit, {:.2} without",
+        best.rmse_offset_free_deg,
+        without_fit.rmse_offset_free_deg
+    );
+    assert_eq!(series.samples.len(), nominal.samples.len());
+    // The streaming form finds the axes as it goes: its later half is as good.
+    let streaming = run(&out, Method::BestStreaming, 0.0).0;
+    let later: Vec<_> = streaming
+        .samples
+        .iter()
+        .filter(|s| s.time_s > 60.0)
+        .copied()
+        .collect();
+    let later = score(&later, &truth, 0.0);
+    assert!(
+        later.rmse_offset_free_deg <= 2.5,
+        "{:.2}",
+        later.rmse_offset_free_deg
+    );
 }

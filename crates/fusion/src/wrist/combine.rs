@@ -69,6 +69,16 @@ impl Combiner {
         }
     }
 
+    /// The mounting in use.
+    pub fn mounting(&self) -> Mounting {
+        self.mounting
+    }
+
+    /// Uses another mounting from the next pair on (the heading follows).
+    pub fn set_mounting(&mut self, mounting: Mounting) {
+        self.mounting = mounting;
+    }
+
     /// The heading offset now, rad.
     pub fn heading_rad(&self) -> Option<f64> {
         self.heading.delta_rad()

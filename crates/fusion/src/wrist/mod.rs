@@ -16,6 +16,7 @@
 //! | [`mounting`] | how each sensor sits on its segment (nominal: as the contract mounts them) |
 //! | [`combine`] | a pair of sensor estimates to the output sample |
 //! | [`axes`] | the joint's axes from the motion itself (automatic axis calibration) |
+//! | [`refit`] | the same, causal: refitted as a live stream goes |
 //! | [`stream`] | the causal form (the live view's) |
 //! | [`offline`] | the whole-trial form: forward and backward passes blended |
 
@@ -26,11 +27,12 @@ pub mod heading;
 pub mod mounting;
 pub mod offline;
 pub mod params;
+pub mod refit;
 pub mod sensor;
 pub mod stream;
 
 pub use mounting::Mounting;
-pub use offline::{run, run_streaming};
+pub use offline::{run, run_streaming, run_with_axes, AxisSearch};
 pub use params::WristParams;
 pub use stream::{WristSample, WristStream};
 

@@ -4,8 +4,10 @@
 //! forearm is carried forward by its own rate) plus, around a clipped
 //! gyroscope peak, the time to bridge it (at most `declip_max_s`).
 
+use super::axes::AxisSample;
 use super::combine::{Combiner, ForearmAt};
 use super::mounting::Mounting;
+use super::refit::AxisRefit;
 use super::sensor::{SensorEstimate, SensorTracker};
 use super::WristParams;
 use crate::input::StreamSample;
@@ -36,16 +38,22 @@ pub struct WristStream {
     /// Recent forearm estimates, oldest first.
     forearm_recent: VecDeque<SensorEstimate>,
     combiner: Combiner,
+    /// The causal axis fit, unless the mounting was given.
+    refit: Option<AxisRefit>,
     scratch: Vec<SensorEstimate>,
 }
 
 impl WristStream {
     /// `clip_dps`: the gyroscopes' full scale; the sensors as the contract mounts them.
+    /// The axes are refitted as the motion shows them ([`super::refit`]).
     pub fn new(params: WristParams, clip_dps: f64) -> Self {
-        Self::with_mounting(params, clip_dps, Mounting::NOMINAL)
+        let mut stream = Self::with_mounting(params, clip_dps, Mounting::NOMINAL);
+        stream.refit = Some(AxisRefit::default());
+        stream
     }
 
-    /// With the sensors mounted as `mounting` says (an axis calibration's result).
+    /// With the sensors mounted as `mounting` says (an axis calibration's
+    /// result), kept as it is.
     pub fn with_mounting(params: WristParams, clip_dps: f64, mounting: Mounting) -> Self {
         Self {
             params,
@@ -54,6 +62,7 @@ impl WristStream {
             waiting: VecDeque::new(),
             forearm_recent: VecDeque::new(),
             combiner: Combiner::new(params, mounting),
+            refit: None,
             scratch: Vec::new(),
         }
     }
@@ -122,8 +131,37 @@ impl WristStream {
                 return;
             };
             self.waiting.pop_front();
-            out(self.combiner.combine(&hand, &forearm));
+            let sample = self.combiner.combine(&hand, &forearm);
+            self.refit_axes(&hand, &forearm, &sample);
+            out(sample);
         }
+    }
+
+    /// Offers a confident pair to the axis fit; adopts what it finds.
+    fn refit_axes(&mut self, hand: &SensorEstimate, forearm: &ForearmAt, sample: &WristSample) {
+        let Some(refit) = self.refit.as_mut() else {
+            return;
+        };
+        let Some(heading_rad) = self.combiner.heading_rad() else {
+            return;
+        };
+        if sample.quality.confidence < 0.5 {
+            return;
+        }
+        let pair = AxisSample {
+            time_s: hand.own_ms / 1000.0,
+            forearm: forearm.orientation,
+            hand: hand.orientation,
+            heading_rad,
+        };
+        if let Some(mounting) = refit.observe(pair, self.combiner.mounting()) {
+            self.combiner.set_mounting(mounting);
+        }
+    }
+
+    /// The mounting in use (nominal, given, or found by the axis fit).
+    pub fn mounting(&self) -> Mounting {
+        self.combiner.mounting()
     }
 
     /// The forearm at the hand sample's instant: interpolated between the

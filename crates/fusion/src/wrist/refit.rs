@@ -1,0 +1,77 @@
+//! The axis fit ([`super::axes`]), causal, for the streaming form: the
+//! recent pairs are kept (10 a second, the last `window_s`), the fit is
+//! rerun every `every_s` from the mounting in use, and its result adopted
+//! when the motion showed the axes. A live session thus corrects misplaced
+//! sensors within a minute of varied motion, with no calibration step.
+
+use super::axes::{self, AxisParams, AxisSample};
+use super::mounting::Mounting;
+use alloc::collections::VecDeque;
+
+/// Samples kept at most this often, s.
+const STRIDE_S: f64 = 0.1;
+/// Fits are not trusted beyond this from the nominal mounting, deg.
+const MAX_FROM_NOMINAL_DEG: f64 = 35.0;
+
+#[derive(Clone, Debug)]
+pub struct AxisRefit {
+    samples: VecDeque<AxisSample>,
+    window_s: f64,
+    every_s: f64,
+    next_fit_s: Option<f64>,
+    params: AxisParams,
+}
+
+impl Default for AxisRefit {
+    fn default() -> Self {
+        Self {
+            samples: VecDeque::new(),
+            window_s: 120.0,
+            every_s: 10.0,
+            next_fit_s: None,
+            params: AxisParams {
+                iterations: 6,
+                ..AxisParams::default()
+            },
+        }
+    }
+}
+
+impl AxisRefit {
+    /// A confident pair (sensor orientations and the heading in use); a new
+    /// mounting when a fit found one.
+    pub fn observe(&mut self, sample: AxisSample, current: Mounting) -> Option<Mounting> {
+        if self
+            .samples
+            .back()
+            .is_some_and(|s| (sample.time_s - s.time_s).abs() < STRIDE_S)
+        {
+            return None;
+        }
+        self.samples.push_back(sample);
+        while self
+            .samples
+            .front()
+            .is_some_and(|s| (sample.time_s - s.time_s).abs() > self.window_s)
+        {
+            self.samples.pop_front();
+        }
+        let due = *self.next_fit_s.get_or_insert(sample.time_s + self.every_s);
+        if sample.time_s < due {
+            return None;
+        }
+        self.next_fit_s = Some(sample.time_s + self.every_s);
+        let (front, back) = self.samples.as_slices();
+        let mut contiguous = alloc::vec::Vec::with_capacity(front.len() + back.len());
+        contiguous.extend_from_slice(front);
+        contiguous.extend_from_slice(back);
+        let fit = axes::estimate(&contiguous, current, &self.params);
+        let plausible = |axis: glam::DVec3, nominal: glam::DVec3| {
+            axis.angle_between(nominal).to_degrees() < MAX_FROM_NOMINAL_DEG
+        };
+        (fit.identified
+            && plausible(fit.mounting.flexion_axis(), glam::DVec3::Y)
+            && plausible(fit.mounting.deviation_axis(), glam::DVec3::Z))
+        .then_some(fit.mounting)
+    }
+}
