@@ -294,6 +294,8 @@ fn solve_tridiagonal(diag: &[f64], off: &[f64], rhs: &[f64]) -> Vec<f64> {
 }
 
 /// The smallest eigenvalue of a symmetric 4x4 matrix (Jacobi rotations).
+// Index loops: the textbook's matrix notation reads clearer than iterators here.
+#[allow(clippy::needless_range_loop)]
 fn smallest_eigenvalue(m: DMat4) -> f64 {
     let mut a = m.to_cols_array_2d();
     for _ in 0..50 {
