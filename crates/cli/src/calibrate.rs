@@ -1,11 +1,14 @@
-//! `jointlab calibrate table|zero|six-face RECORDING [--sensor ID] [--table-offset DEG]`:
+//! `jointlab calibrate table|zero|six-face|axes RECORDING [--sensor ID] [--table-offset DEG] [--any-mounting]`:
 //! the app's guided calibrations on a recording file, printed with the
-//! metadata line that applies them to other recordings.
+//! metadata line that applies them to other recordings; and the joint's
+//! axes fitted to a recording's motion (whether the motion showed them).
 
 use crate::angles::parse_id;
 use crate::input::read_recording;
 use anyhow::{anyhow, Result};
 use jointlab_fusion::calibration;
+use jointlab_fusion::wrist::axes::AxisParams;
+use jointlab_fusion::wrist::{self, AxisSearch, WristParams};
 use jointlab_fusion::{Calibration, Method, Roles, TwoSensorInput};
 use jointlab_protocol::SensorId;
 use std::path::PathBuf;
@@ -18,6 +21,8 @@ pub enum Kind {
     Zero,
     /// One sensor on each of its six faces: accelerometer offsets and scales, gyroscope bias.
     SixFace,
+    /// The joint's axes in the sensors' frames, from a few seconds of varied motion.
+    Axes,
 }
 
 #[derive(clap::Args)]
@@ -31,6 +36,9 @@ pub struct Args {
     /// Zero: the pair's table offset, deg (default: the file's `table_offset_deg`, else 0).
     #[arg(long)]
     table_offset: Option<f64>,
+    /// Axes: the sensors may be strapped on in any orientation (search every direction).
+    #[arg(long)]
+    any_mounting: bool,
 }
 
 pub fn run(args: &Args) -> Result<()> {
@@ -66,6 +74,35 @@ pub fn run(args: &Args) -> Result<()> {
                 jointlab_study::process::sensor_key(sensor),
                 jointlab_study::process::format_sensor(&c)
             );
+        }
+        Kind::Axes => {
+            let roles = pair()?;
+            let (input, _) = jointlab_study::process::calibrated_input(&recording, roles)
+                .map_err(|e| anyhow!("{shown}: {e}"))?;
+            let search = if args.any_mounting {
+                AxisSearch::Any
+            } else {
+                AxisSearch::Nominal
+            };
+            let (_, fit) = wrist::run_with_axes(&input, &WristParams::default(), search);
+            let fit = fit.ok_or_else(|| anyhow!("{shown}: no samples to fit"))?;
+            let [j1, j2] = [fit.mounting.flexion_axis(), fit.mounting.deviation_axis()];
+            println!(
+                "flexion axis in the forearm sensor {} (x, y, z): {:.4}, {:.4}, {:.4}",
+                roles.forearm, j1.x, j1.y, j1.z
+            );
+            println!(
+                "deviation axis in the hand sensor {} (x, y, z): {:.4}, {:.4}, {:.4}",
+                roles.hand, j2.x, j2.y, j2.z
+            );
+            println!(
+                "fit: {} samples, residual {:.2} deg, excitation {:.3}",
+                fit.samples, fit.residual_deg, fit.excitation
+            );
+            match fit.problem(&AxisParams::default()) {
+                None => println!("identified"),
+                Some(problem) => println!("not identified: {problem}"),
+            }
         }
         Kind::Table | Kind::Zero => {
             let roles = pair()?;

@@ -3,7 +3,7 @@
 use crate::input::TwoSensorInput;
 use crate::output::AngleSeries;
 use crate::thesis::{self, ThesisParams};
-use crate::wrist::{self, WristParams};
+use crate::wrist::{self, AxisSearch, WristParams};
 
 /// Offsets from the guided calibrations, in the contract's sign (the
 /// flexion the method reads in the calibration pose).
@@ -24,16 +24,25 @@ pub enum Method {
     Best,
     /// The same, causal: what the live view shows.
     BestStreaming,
+    /// The offline form for sensors strapped on in any orientation: the
+    /// joint's axes searched from every direction.
+    BestAnyMounting,
 }
 
 impl Method {
-    pub const ALL: [Method; 3] = [Method::Thesis, Method::Best, Method::BestStreaming];
+    pub const ALL: [Method; 4] = [
+        Method::Thesis,
+        Method::Best,
+        Method::BestStreaming,
+        Method::BestAnyMounting,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
             Method::Thesis => "thesis",
             Method::Best => "best",
             Method::BestStreaming => "best-streaming",
+            Method::BestAnyMounting => "best-any-mounting",
         }
     }
 
@@ -55,11 +64,14 @@ impl Method {
         };
         match self {
             Method::Thesis => thesis::run(input, &params),
-            Method::Best | Method::BestStreaming => {
+            Method::Best | Method::BestStreaming | Method::BestAnyMounting => {
+                let params = WristParams::default();
                 let mut series = if self == Method::Best {
-                    wrist::run(input, &WristParams::default())
+                    wrist::run(input, &params)
+                } else if self == Method::BestAnyMounting {
+                    wrist::run_with_axes(input, &params, AxisSearch::Any).0
                 } else {
-                    let out = wrist::run_streaming(input, &WristParams::default());
+                    let out = wrist::run_streaming(input, &params);
                     AngleSeries {
                         samples: out.iter().map(|w| w.angle).collect(),
                         quality: out.iter().map(|w| w.quality).collect(),

@@ -63,6 +63,7 @@ pub static SCENARIOS: &[Scenario] = &[
     Scenario { name: "free-wrist", description: "free activity like a cerebral palsy assessment: flexion/extension, deviation, pronation/supination, elbow and shoulder motion, fast shaking; aligned sensors, still start", build: |seed| free_wrist(seed, FreeWrist::ALIGNED) },
     Scenario { name: "free-wrist-misplaced", description: "free-wrist with both sensors misplaced by up to 15 deg", build: |seed| free_wrist(seed, FreeWrist::MISPLACED) },
     Scenario { name: "free-wrist-poor-moving", description: "free-wrist with poor units, misplaced sensors, and no still start", build: |seed| free_wrist(seed, FreeWrist::POOR_MOVING) },
+    Scenario { name: "free-wrist-unknown-mounting", description: "free-wrist with each sensor strapped on in any orientation (for the automatic axis calibration)", build: |seed| free_wrist(seed, FreeWrist::UNKNOWN_MOUNTING) },
     Scenario { name: "table-calibration", description: "both sensors flat on a table for 20 s: the thesis's E_table for the units of this seed", build: table_calibration },
     Scenario { name: "six-face", description: "the hand sensor placed on each of its six faces for 6 s; forearm sensor static", build: six_face },
     Scenario { name: "session-60min", description: "a 60-minute session of moderate wrist activity with rests, typical units", build: session_60min },
@@ -338,6 +339,8 @@ fn fixed_angle(seed: u64, angle_deg: f64) -> Setup {
 #[derive(Clone, Copy)]
 struct FreeWrist {
     misplaced: bool,
+    /// Any orientation at all (overrides `misplaced`).
+    unknown_mounting: bool,
     poor: bool,
     moving_start: bool,
 }
@@ -345,18 +348,27 @@ struct FreeWrist {
 impl FreeWrist {
     const ALIGNED: FreeWrist = FreeWrist {
         misplaced: false,
+        unknown_mounting: false,
         poor: false,
         moving_start: false,
     };
     const MISPLACED: FreeWrist = FreeWrist {
         misplaced: true,
+        unknown_mounting: false,
         poor: false,
         moving_start: false,
     };
     const POOR_MOVING: FreeWrist = FreeWrist {
         misplaced: true,
+        unknown_mounting: false,
         poor: true,
         moving_start: true,
+    };
+    const UNKNOWN_MOUNTING: FreeWrist = FreeWrist {
+        misplaced: false,
+        unknown_mounting: true,
+        poor: false,
+        moving_start: false,
     };
 }
 
@@ -364,6 +376,11 @@ impl FreeWrist {
 fn misplacement(rng: &mut SimRng, max_deg: f64) -> DQuat {
     let axis = DVec3::new(rng.normal(), rng.normal(), rng.normal()).normalize();
     DQuat::from_axis_angle(axis, rng.uniform(0.6 * max_deg, max_deg).to_radians())
+}
+
+/// A uniformly random orientation (a normalised 4-D Gaussian).
+fn any_orientation(rng: &mut SimRng) -> DQuat {
+    DQuat::from_xyzw(rng.normal(), rng.normal(), rng.normal(), rng.normal()).normalize()
 }
 
 /// Human wrist activity: the angles as sums of sinusoids, a burst of fast
@@ -450,13 +467,19 @@ fn free_wrist(seed: u64, kind: FreeWrist) -> Setup {
         hand.rotation = misplacement(&mut rng, 15.0);
         forearm.rotation = misplacement(&mut rng, 15.0);
     }
+    if kind.unknown_mounting {
+        hand.rotation = any_orientation(&mut rng);
+        forearm.rotation = any_orientation(&mut rng);
+    }
     let imu = if kind.poor {
         ImuModel::POOR
     } else {
         ImuModel::TYPICAL
     };
     Setup {
-        name: if kind.poor {
+        name: if kind.unknown_mounting {
+            "free-wrist-unknown-mounting"
+        } else if kind.poor {
             "free-wrist-poor-moving"
         } else if kind.misplaced {
             "free-wrist-misplaced"

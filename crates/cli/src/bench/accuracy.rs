@@ -47,6 +47,7 @@ const SCENARIOS: &[(&str, f64)] = &[
     ("free-wrist", 0.0),
     ("free-wrist-misplaced", 0.0),
     ("free-wrist-poor-moving", 0.0),
+    ("free-wrist-unknown-mounting", 0.0),
 ];
 
 struct Trial {
@@ -114,11 +115,22 @@ pub fn run(args: &Args) -> Result<()> {
             ),
             (Method::Best, Calibration::default()),
             (Method::BestStreaming, Calibration::default()),
+            (Method::BestAnyMounting, Calibration::default()),
         ];
         for (method, calibration) in runs {
             let series = method.run_calibrated(&input, &calibration);
-            let s = score(&series.samples, &trial.truth, trial.min_plateau_s);
-            print_row(&trial.name, method.name(), &s);
+            let s = if method == Method::BestAnyMounting {
+                // An unknown mounting leaves the flexion axis's sign and zero unknown.
+                score_sign_free(&series.samples, trial)
+            } else {
+                score(&series.samples, &trial.truth, trial.min_plateau_s)
+            };
+            let label = if method == Method::BestAnyMounting {
+                "best-any-mounting (sign and offset aside)"
+            } else {
+                method.name()
+            };
+            print_row(&trial.name, label, &s);
             if args.detail {
                 for p in &s.plateaus {
                     println!("|  | plateau {:.1}-{:.1} s | set {:.2} | read {:.2} | err {:+.2} | | | | |", p.start_s, p.end_s, p.set_deg, p.reading_deg, p.reading_deg - p.set_deg);
@@ -127,28 +139,37 @@ pub fn run(args: &Args) -> Result<()> {
         }
         if let Some(python) = &args.peers {
             for peer in peers::run(python, &args.peers_script, &input)? {
-                let mut s = score(&peer.samples, &trial.truth, trial.min_plateau_s);
                 let mut label = format!("peer {}", peer.name);
-                if peer.sign_free {
-                    let flipped: Vec<_> = peer
-                        .samples
-                        .iter()
-                        .map(|a| AngleSample {
-                            flexion_deg: -a.flexion_deg,
-                            ..*a
-                        })
-                        .collect();
-                    let other = score(&flipped, &trial.truth, trial.min_plateau_s);
-                    if other.rmse_offset_free_deg < s.rmse_offset_free_deg {
-                        s = other;
-                    }
+                let s = if peer.sign_free {
                     label.push_str(" (sign and offset aside)");
-                }
+                    score_sign_free(&peer.samples, trial)
+                } else {
+                    score(&peer.samples, &trial.truth, trial.min_plateau_s)
+                };
                 print_row(&trial.name, &label, &s);
             }
         }
     }
     session_drift(args.seed)
+}
+
+/// The scores of `samples` or of their negation, whichever has the smaller
+/// offset-free RMSE (for methods that cannot know the flexion axis's sign).
+fn score_sign_free(samples: &[AngleSample], trial: &Trial) -> Scores {
+    let as_is = score(samples, &trial.truth, trial.min_plateau_s);
+    let flipped: Vec<_> = samples
+        .iter()
+        .map(|a| AngleSample {
+            flexion_deg: -a.flexion_deg,
+            ..*a
+        })
+        .collect();
+    let other = score(&flipped, &trial.truth, trial.min_plateau_s);
+    if other.rmse_offset_free_deg < as_is.rmse_offset_free_deg {
+        other
+    } else {
+        as_is
+    }
 }
 
 /// The 60-minute session: each method's RMSE over the first and the last 10

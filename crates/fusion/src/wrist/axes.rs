@@ -37,8 +37,12 @@ pub struct AxisSample {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AxisEstimate {
     pub mounting: Mounting,
-    /// The motion showed every direction of both axes.
+    /// The motion showed every direction of both axes, and no other
+    /// mounting fits it as well.
     pub identified: bool,
+    /// Another, different mounting fits the motion about as well (a search
+    /// from every direction found it).
+    pub ambiguous: bool,
     /// RMS of the constraint residual, deg (how far from a universal joint).
     pub residual_deg: f64,
     /// How strongly the least excited axis direction is seen: the RMS
@@ -154,7 +158,35 @@ pub fn estimate(samples: &[AxisSample], initial: Mounting, params: &AxisParams) 
             && samples.len() >= 100,
         residual_deg,
         excitation,
+        ambiguous: false,
         samples: samples.len(),
+    }
+}
+
+impl AxisEstimate {
+    /// Why the axes were not identified, in words (`None` when they were).
+    pub fn problem(&self, params: &AxisParams) -> Option<&'static str> {
+        if self.identified {
+            None
+        } else if self.samples < 100 {
+            Some("too little confident motion to fit the axes")
+        } else if self.ambiguous {
+            Some("several different mountings fit this motion equally well")
+        } else if self.excitation < params.min_excitation {
+            Some("the motion did not turn the joint about both of its axes")
+        } else {
+            Some("the motion does not fit a two-axis joint")
+        }
+    }
+
+    /// Both axes within `tolerance_deg` of `other`'s, either sign.
+    pub fn same_axes(&self, other: &AxisEstimate, tolerance_deg: f64) -> bool {
+        let close = |a: DVec3, b: DVec3| a.dot(b).abs() >= libm::cos(tolerance_deg.to_radians());
+        close(self.mounting.flexion_axis(), other.mounting.flexion_axis())
+            && close(
+                self.mounting.deviation_axis(),
+                other.mounting.deviation_axis(),
+            )
     }
 }
 

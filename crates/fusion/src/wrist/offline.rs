@@ -94,8 +94,8 @@ pub fn run_with_axes(
     let backward_pairs = backward.pairs();
     let fit = match search {
         AxisSearch::None => None,
-        AxisSearch::Nominal => Some(fit_axes(&forward_pairs, params, &[Mounting::NOMINAL])),
-        AxisSearch::Any => Some(fit_axes(&forward_pairs, params, &candidate_mountings())),
+        AxisSearch::Nominal => Some(refine_axes(&forward_pairs, params, Mounting::NOMINAL)),
+        AxisSearch::Any => Some(search_axes(&forward_pairs, params)),
     };
     let mounting = fit
         .filter(|f| f.identified)
@@ -236,48 +236,82 @@ fn combine_all(
     pairs.iter().map(|(h, f)| combiner.combine(h, f)).collect()
 }
 
-/// Samples used by the axis fit: about 20 a second, confident ones.
+/// Samples the axis fit uses, ms apart: about 20 a second.
 const AXIS_FIT_STRIDE_MS: f64 = 50.0;
+/// The search from every direction first fits on samples this far apart.
+const AXIS_SEARCH_STRIDE_MS: f64 = 250.0;
+/// A second solution within this of the best one's residual makes it ambiguous, deg.
+const AMBIGUOUS_WITHIN_DEG: f64 = 0.3;
 
-/// The axis fit from each of `starts`, the best kept; from a nominal start
-/// a second round re-tracks the heading with the axes found.
-fn fit_axes(
+/// Confident pairs, `stride_ms` apart, with the heading tracked under `mounting`.
+fn axis_samples(
     pairs: &[(SensorEstimate, ForearmAt)],
     params: &WristParams,
-    starts: &[Mounting],
-) -> AxisEstimate {
-    let axis_params = AxisParams::default();
-    let subsample = |mounting: Mounting| -> Vec<AxisSample> {
-        let mut combiner = Combiner::new(*params, mounting);
-        let mut next_ms = f64::NEG_INFINITY;
-        let mut samples = Vec::new();
-        for (h, f) in pairs {
-            let out = combiner.combine(h, f);
-            if h.own_ms >= next_ms && out.quality.confidence > 0.5 {
-                next_ms = h.own_ms + AXIS_FIT_STRIDE_MS;
-                samples.push(AxisSample {
-                    time_s: h.own_ms / 1000.0,
-                    forearm: f.orientation,
-                    hand: h.orientation,
-                    heading_rad: combiner.heading_rad().unwrap_or(0.0),
-                });
-            }
-        }
-        samples
-    };
-    let mut best: Option<AxisEstimate> = None;
-    for &start in starts {
-        let first = axes::estimate(&subsample(start), start, &axis_params);
-        // The heading tracked with the new axes starts the knots closer.
-        let second = axes::estimate(&subsample(first.mounting), first.mounting, &axis_params);
-        let better = |a: &AxisEstimate, b: &AxisEstimate| {
-            (a.identified, -a.residual_deg) > (b.identified, -b.residual_deg)
-        };
-        if best.as_ref().is_none_or(|b| better(&second, b)) {
-            best = Some(second);
+    mounting: Mounting,
+    stride_ms: f64,
+) -> Vec<AxisSample> {
+    let mut combiner = Combiner::new(*params, mounting);
+    let mut next_ms = f64::NEG_INFINITY;
+    let mut samples = Vec::new();
+    for (h, f) in pairs {
+        let out = combiner.combine(h, f);
+        if h.own_ms >= next_ms && out.quality.confidence > 0.5 {
+            next_ms = h.own_ms + stride_ms;
+            samples.push(AxisSample {
+                time_s: h.own_ms / 1000.0,
+                forearm: f.orientation,
+                hand: h.orientation,
+                heading_rad: combiner.heading_rad().unwrap_or(0.0),
+            });
         }
     }
-    best.expect("at least one start")
+    samples
+}
+
+/// The axis fit from `start`, twice: the second round re-tracks the
+/// heading with the axes the first found, which starts its knots closer.
+fn refine_axes(
+    pairs: &[(SensorEstimate, ForearmAt)],
+    params: &WristParams,
+    start: Mounting,
+) -> AxisEstimate {
+    let axis_params = AxisParams::default();
+    let samples = axis_samples(pairs, params, start, AXIS_FIT_STRIDE_MS);
+    let first = axes::estimate(&samples, start, &axis_params);
+    let samples = axis_samples(pairs, params, first.mounting, AXIS_FIT_STRIDE_MS);
+    axes::estimate(&samples, first.mounting, &axis_params)
+}
+
+/// The search from every direction: a quick fit from each start on sparse
+/// samples, the best refined. Two different solutions that fit about as
+/// well make the result ambiguous, so not identified.
+fn search_axes(pairs: &[(SensorEstimate, ForearmAt)], params: &WristParams) -> AxisEstimate {
+    let quick = AxisParams {
+        iterations: 8,
+        ..AxisParams::default()
+    };
+    let mut fits: Vec<AxisEstimate> = candidate_mountings()
+        .into_iter()
+        .map(|start| {
+            let samples = axis_samples(pairs, params, start, AXIS_SEARCH_STRIDE_MS);
+            axes::estimate(&samples, start, &quick)
+        })
+        .collect();
+    fits.sort_by(|a, b| a.residual_deg.total_cmp(&b.residual_deg));
+    let Some(best) = fits.iter().find(|f| f.identified).copied() else {
+        return refine_axes(pairs, params, Mounting::NOMINAL);
+    };
+    // Any fit as good, identified or not (a flat direction is a family of
+    // solutions), with other axes: the motion cannot tell them apart.
+    let ambiguous = fits.iter().any(|f| {
+        f.residual_deg <= best.residual_deg + AMBIGUOUS_WITHIN_DEG && !f.same_axes(&best, 10.0)
+    });
+    let mut refined = refine_axes(pairs, params, best.mounting);
+    if ambiguous {
+        refined.ambiguous = true;
+        refined.identified = false;
+    }
+    refined
 }
 
 /// Starting mountings for an unknown mounting: each sensor's joint axis
