@@ -22,6 +22,13 @@ pub struct WristParams {
     /// than this, deg/s: then the accelerometer also feels the motion's own
     /// accelerations.
     pub fast_max_rate_dps: f64,
+    /// Nearly still: turning slower than this, deg/s, with the
+    /// accelerometer within `still_g` of 1 g. The accelerometer then reads
+    /// gravity alone, so the fast correction applies (VQF's own rest
+    /// detection needs 1.5 s, longer than a rig's holds).
+    pub still_rate_dps: f64,
+    /// See `still_rate_dps`, g.
+    pub still_g: f64,
     /// How long after the first sample the fast correction lasts, s.
     pub warmup_s: f64,
     /// How long after a saturation the fast correction lasts, s.
@@ -57,6 +64,8 @@ impl Default for WristParams {
             seeded_bias_sigma_dps: 0.5,
             fast_tau_acc_s: 0.2,
             fast_max_rate_dps: 30.0,
+            still_rate_dps: 5.0,
+            still_g: 0.03,
             warmup_s: 3.0,
             recovery_s: 2.0,
             disturbance_g: 0.15,

@@ -198,13 +198,14 @@ impl SensorTracker {
         let gyr = DVec3::from_array(s.gyro_dps) * DEG;
         let acc_g = DVec3::from_array(s.accel_g);
         let disturbed = (acc_g.length() - 1.0).abs() > p.disturbance_g;
-        let quiet =
-            !disturbed && (gyr - vqf.bias_estimate().0).length() < p.fast_max_rate_dps * DEG;
+        let rate_dps = (gyr - vqf.bias_estimate().0).length() / DEG;
+        let quiet = !disturbed && rate_dps < p.fast_max_rate_dps;
+        let still = rate_dps < p.still_rate_dps && (acc_g.length() - 1.0).abs() < p.still_g;
         // After a saturation the integration has already failed: correct
         // fast even while moving. At the start, only while quiet.
         let recovering = since_trouble_s < p.recovery_s;
         let warming_up = since_start_s < p.warmup_s && quiet;
-        let fast = vqf.rest_detected() || recovering || warming_up;
+        let fast = vqf.rest_detected() || still || recovering || warming_up;
         vqf.set_tau_acc_s(if fast {
             p.fast_tau_acc_s
         } else {
