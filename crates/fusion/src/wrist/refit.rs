@@ -26,7 +26,7 @@ impl Default for AxisRefit {
     fn default() -> Self {
         Self {
             samples: VecDeque::new(),
-            window_s: 120.0,
+            window_s: 300.0,
             every_s: 10.0,
             next_fit_s: None,
             params: AxisParams {
