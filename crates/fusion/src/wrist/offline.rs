@@ -1,5 +1,6 @@
 //! The wrist method on a whole trial. Each sensor's estimator runs three
-//! times: forwards to learn its gyroscope's bias by the trial's end;
+//! times: forwards over the last two minutes to learn its gyroscope's bias
+//! by the trial's end;
 //! backwards in time (the trial's end is its start) from that bias, which
 //! learns the bias at the trial's start; and forwards again from there.
 //! The last two are paired with the other sensor (interpolated at each hand
@@ -77,7 +78,7 @@ pub fn run_with_axes(
     if input.hand.is_empty() || input.forearm.is_empty() {
         return (AngleSeries::default(), None);
     }
-    let end_biases = sensor_pass(input, params, Direction::Forward, None).biases;
+    let end_biases = end_biases(input, params);
     let backward = sensor_pass(
         input,
         params,
@@ -209,6 +210,28 @@ fn sensor_pass(
     }
 }
 
+/// The first pass needs only the biases at the trial's end: it runs over
+/// the last this many seconds of each sensor (VQF learns a bias in less).
+const END_BIAS_SPAN_S: f64 = 120.0;
+
+/// Each gyroscope's bias at the trial's end, rad/s.
+fn end_biases(input: &TwoSensorInput, params: &WristParams) -> [DVec3; 2] {
+    let clip_dps = super::gyro_clip_dps(&input.scale);
+    [&input.hand, &input.forearm].map(|series| {
+        let end_ms = series.timestamp_ms.last().copied().unwrap_or(0);
+        let span_ms = (END_BIAS_SPAN_S * 1000.0) as i64;
+        let first = series
+            .timestamp_ms
+            .partition_point(|&t| t < end_ms - span_ms);
+        let mut tracker = SensorTracker::new(*params, clip_dps);
+        for k in first..series.len() {
+            tracker.push(series.stream_sample(k), 0.0, &mut |_| {});
+        }
+        tracker.flush(&mut |_| {});
+        tracker.bias_rad_s()
+    })
+}
+
 /// Sample `k` as the pass in `direction` takes it.
 fn take(series: &SensorSeries, k: usize, direction: Direction) -> StreamSample {
     let s = series.stream_sample(k);
@@ -236,8 +259,8 @@ fn combine_all(
     pairs.iter().map(|(h, f)| combiner.combine(h, f)).collect()
 }
 
-/// Samples the axis fit uses, ms apart: about 20 a second.
-const AXIS_FIT_STRIDE_MS: f64 = 50.0;
+/// Samples the axis fit uses, ms apart: about 10 a second.
+const AXIS_FIT_STRIDE_MS: f64 = 100.0;
 /// The search from every direction first fits on samples this far apart.
 const AXIS_SEARCH_STRIDE_MS: f64 = 250.0;
 /// A second solution within this of the best one's residual makes it ambiguous, deg.
@@ -268,18 +291,15 @@ fn axis_samples(
     samples
 }
 
-/// The axis fit from `start`, twice: the second round re-tracks the
-/// heading with the axes the first found, which starts its knots closer.
+/// The axis fit from `start` (the knots start from the heading tracked
+/// with `start`'s axes and are fitted with the axes).
 fn refine_axes(
     pairs: &[(SensorEstimate, ForearmAt)],
     params: &WristParams,
     start: Mounting,
 ) -> AxisEstimate {
-    let axis_params = AxisParams::default();
     let samples = axis_samples(pairs, params, start, AXIS_FIT_STRIDE_MS);
-    let first = axes::estimate(&samples, start, &axis_params);
-    let samples = axis_samples(pairs, params, first.mounting, AXIS_FIT_STRIDE_MS);
-    axes::estimate(&samples, first.mounting, &axis_params)
+    axes::estimate(&samples, start, &AxisParams::default())
 }
 
 /// The search from every direction: a quick fit from each start on sparse
