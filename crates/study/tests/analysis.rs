@@ -35,8 +35,7 @@ fn case(name: &str, seed: u64) -> Case {
 
 #[test]
 fn repetitions_and_range_match_the_truth() {
-    // The rigs: the best method is within a few degrees there (README). Free
-    // wrist motion waits for fusion (2): the thesis method misreads its ROM.
+    // The rigs: the best method is within a few degrees there (README).
     for name in ["butterfly-slow", "pan-tilt-250ms"] {
         let c = case(name, 1);
         let series = Method::Best.run(&c.input);
@@ -81,6 +80,21 @@ fn repetitions_and_range_match_the_truth() {
                 "{name}: {found:?} vs {truth:?}"
             );
         }
+    }
+}
+
+#[test]
+fn free_wrist_range_of_motion_within_two_degrees() {
+    let c = case("free-wrist", 1);
+    let series = Method::Best.run(&c.input);
+    let rom = RangeOfMotion::of(&series, "best").unwrap();
+    let truth = RangeOfMotion::of(&c.truth, "truth").unwrap();
+    for (got, want) in [
+        (rom.max_flexion_deg, truth.max_flexion_deg),
+        (rom.max_extension_deg, truth.max_extension_deg),
+        (rom.range_deg, truth.range_deg),
+    ] {
+        assert!((got - want).abs() < 2.0, "{rom:?} vs {truth:?}");
     }
 }
 
