@@ -93,7 +93,7 @@ impl Knots {
     fn new(samples: &[AxisSample], spacing_s: f64) -> Self {
         let start_s = samples.first().map_or(0.0, |s| s.time_s);
         let end_s = samples.last().map_or(0.0, |s| s.time_s);
-        let count = ((end_s - start_s) / spacing_s).ceil() as usize + 1;
+        let count = libm::ceil((end_s - start_s) / spacing_s) as usize + 1;
         Self {
             start_s,
             spacing_s,

@@ -169,7 +169,8 @@ impl SensorTracker {
             let mut state = *vqf.state();
             state.bias_rad_s = bias;
             // VQF keeps variances in (0.01 deg/s)^2.
-            let variance = (self.params.seeded_bias_sigma_dps * 100.0).powi(2);
+            let sigma = self.params.seeded_bias_sigma_dps * 100.0;
+            let variance = sigma * sigma;
             state.bias_p = glam::DMat3::from_diagonal(DVec3::splat(variance));
             vqf.set_state(state);
         }
