@@ -215,6 +215,8 @@ test("a patient's details can be edited, and stay hidden until asked for", async
   await page.getByTestId('patient-name').fill('Second Name');
   await page.getByTestId('patient-side').selectOption('left');
   await page.getByTestId('patient-save').click();
+  // The form closes once the patient is stored; a reload before that would race the write.
+  await page.getByTestId('patient-save').waitFor({ state: 'detached' });
   await page.reload();
   await page.getByTestId('nav-patients').click();
   const details = page.getByTestId('patient-item').filter({ hasText: 'CP-EDIT' }).getByTestId('patient-details');
