@@ -83,6 +83,7 @@ fn tangents(v: DVec3) -> (DVec3, DVec3) {
 }
 
 /// The knots' times and each sample's (knot, weight of the next knot).
+#[derive(Clone, Debug)]
 struct Knots {
     start_s: f64,
     spacing_s: f64,
@@ -110,7 +111,85 @@ impl Knots {
 
 /// The fit from `initial`, the knots started from the samples' headings.
 pub fn estimate(samples: &[AxisSample], initial: Mounting, params: &AxisParams) -> AxisEstimate {
-    let knots = Knots::new(samples, params.knot_spacing_s);
+    let mut fit = AxisFit::new(samples.to_vec(), initial, *params);
+    while !fit.step() {}
+    fit.result()
+}
+
+/// A fit in progress, one Gauss-Newton step at a time, so a live stream can
+/// spread its cost over several packets.
+#[derive(Clone, Debug)]
+pub struct AxisFit {
+    samples: Vec<AxisSample>,
+    params: AxisParams,
+    knots: Knots,
+    heading: Vec<f64>,
+    j1: DVec3,
+    j2: DVec3,
+    steps: usize,
+    done: bool,
+    squared_error: f64,
+    schur: DMat4,
+}
+
+impl AxisFit {
+    pub fn new(samples: Vec<AxisSample>, initial: Mounting, params: AxisParams) -> Self {
+        let knots = Knots::new(&samples, params.knot_spacing_s);
+        let heading = initial_knots(&samples, &knots);
+        Self {
+            done: samples.is_empty() || params.iterations == 0,
+            samples,
+            params,
+            knots,
+            heading,
+            j1: initial.flexion_axis(),
+            j2: initial.deviation_axis(),
+            steps: 0,
+            squared_error: 0.0,
+            schur: DMat4::ZERO,
+        }
+    }
+
+    /// One Gauss-Newton step; true once the fit is finished.
+    pub fn step(&mut self) -> bool {
+        if self.done {
+            return true;
+        }
+        let last = gauss_newton_step(&self.samples, &self.knots, self.j1, self.j2, &self.heading);
+        let (t1, t2) = (tangents(self.j1), tangents(self.j2));
+        self.j1 = (self.j1 + t1.0 * last.axes.x + t1.1 * last.axes.y).normalize();
+        self.j2 = (self.j2 + t2.0 * last.axes.z + t2.1 * last.axes.w).normalize();
+        for (d, step) in self.heading.iter_mut().zip(&last.knots) {
+            *d += step;
+        }
+        self.squared_error = last.squared_error;
+        self.schur = last.schur;
+        self.steps += 1;
+        self.done = self.steps >= self.params.iterations || last.axes.length() < 1e-7;
+        self.done
+    }
+
+    /// The estimate as it stands.
+    pub fn result(&self) -> AxisEstimate {
+        let n = self.samples.len().max(1) as f64;
+        let residual_deg = libm::asin(libm::sqrt(self.squared_error / n).min(1.0)).to_degrees();
+        let excitation = libm::sqrt(smallest_eigenvalue(self.schur).max(0.0) / n);
+        AxisEstimate {
+            mounting: Mounting::from_axes(self.j1, self.j2),
+            identified: excitation >= self.params.min_excitation
+                && residual_deg <= self.params.max_residual_deg
+                && self.samples.len() >= 100,
+            residual_deg,
+            excitation,
+            ambiguous: false,
+            samples: self.samples.len(),
+        }
+    }
+}
+
+/// Each knot's heading from the nearest sample's, those no sample reached
+/// from their neighbours.
+fn initial_knots(samples: &[AxisSample], knots: &Knots) -> Vec<f64> {
     let mut heading = vec![0.0; knots.count];
     let mut filled = vec![false; knots.count];
     for s in samples {
@@ -121,7 +200,6 @@ pub fn estimate(samples: &[AxisSample], initial: Mounting, params: &AxisParams) 
             filled[nearest] = true;
         }
     }
-    // Knots no sample reached take their neighbour's value.
     for k in 1..knots.count {
         if !filled[k] && filled[k - 1] {
             heading[k] = heading[k - 1];
@@ -133,34 +211,7 @@ pub fn estimate(samples: &[AxisSample], initial: Mounting, params: &AxisParams) 
             heading[k] = heading[k + 1];
         }
     }
-    let mut j1 = initial.flexion_axis();
-    let mut j2 = initial.deviation_axis();
-    let mut last = Step::default();
-    for _ in 0..params.iterations {
-        last = gauss_newton_step(samples, &knots, j1, j2, &heading);
-        let (t1, t2) = (tangents(j1), tangents(j2));
-        j1 = (j1 + t1.0 * last.axes.x + t1.1 * last.axes.y).normalize();
-        j2 = (j2 + t2.0 * last.axes.z + t2.1 * last.axes.w).normalize();
-        for (d, step) in heading.iter_mut().zip(&last.knots) {
-            *d += step;
-        }
-        if last.axes.length() < 1e-7 {
-            break;
-        }
-    }
-    let n = samples.len().max(1) as f64;
-    let residual_deg = libm::asin(libm::sqrt(last.squared_error / n).min(1.0)).to_degrees();
-    let excitation = libm::sqrt(smallest_eigenvalue(last.schur).max(0.0) / n);
-    AxisEstimate {
-        mounting: Mounting::from_axes(j1, j2),
-        identified: excitation >= params.min_excitation
-            && residual_deg <= params.max_residual_deg
-            && samples.len() >= 100,
-        residual_deg,
-        excitation,
-        ambiguous: false,
-        samples: samples.len(),
-    }
+    heading
 }
 
 impl AxisEstimate {

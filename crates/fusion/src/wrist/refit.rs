@@ -1,10 +1,12 @@
 //! The axis fit ([`super::axes`]), causal, for the streaming form: the
 //! recent pairs are kept (10 a second, the last `window_s`), the fit is
-//! rerun every `every_s` from the mounting in use, and its result adopted
-//! when the motion showed the axes. A live session thus corrects misplaced
-//! sensors within a minute of varied motion, with no calibration step.
+//! rerun every `every_s` from the mounting in use, one Gauss-Newton step per
+//! pair offered (so no packet pays for a whole fit: the live view's frames
+//! stay short), and its result adopted when the motion showed the axes. A
+//! live session thus corrects misplaced sensors within a minute or two of
+//! varied motion, with no calibration step.
 
-use super::axes::{self, AxisParams, AxisSample};
+use super::axes::{AxisFit, AxisParams, AxisSample};
 use super::mounting::Mounting;
 use alloc::collections::VecDeque;
 
@@ -20,6 +22,8 @@ pub struct AxisRefit {
     every_s: f64,
     next_fit_s: Option<f64>,
     params: AxisParams,
+    /// The fit in progress, with the mounting it started from.
+    fit: Option<(AxisFit, Mounting)>,
 }
 
 impl Default for AxisRefit {
@@ -33,6 +37,7 @@ impl Default for AxisRefit {
                 iterations: 6,
                 ..AxisParams::default()
             },
+            fit: None,
         }
     }
 }
@@ -56,22 +61,30 @@ impl AxisRefit {
         {
             self.samples.pop_front();
         }
+        if let Some((fit, started_from)) = self.fit.as_mut() {
+            if !fit.step() {
+                return None;
+            }
+            let result = fit.result();
+            let moved_meanwhile = *started_from != current;
+            self.fit = None;
+            let plausible = |axis: glam::DVec3, nominal: glam::DVec3| {
+                axis.angle_between(nominal).to_degrees() < MAX_FROM_NOMINAL_DEG
+            };
+            // A mounting set meanwhile by someone else wins.
+            return (result.identified
+                && !moved_meanwhile
+                && plausible(result.mounting.flexion_axis(), glam::DVec3::Y)
+                && plausible(result.mounting.deviation_axis(), glam::DVec3::Z))
+            .then_some(result.mounting);
+        }
         let due = *self.next_fit_s.get_or_insert(sample.time_s + self.every_s);
         if sample.time_s < due {
             return None;
         }
         self.next_fit_s = Some(sample.time_s + self.every_s);
-        let (front, back) = self.samples.as_slices();
-        let mut contiguous = alloc::vec::Vec::with_capacity(front.len() + back.len());
-        contiguous.extend_from_slice(front);
-        contiguous.extend_from_slice(back);
-        let fit = axes::estimate(&contiguous, current, &self.params);
-        let plausible = |axis: glam::DVec3, nominal: glam::DVec3| {
-            axis.angle_between(nominal).to_degrees() < MAX_FROM_NOMINAL_DEG
-        };
-        (fit.identified
-            && plausible(fit.mounting.flexion_axis(), glam::DVec3::Y)
-            && plausible(fit.mounting.deviation_axis(), glam::DVec3::Z))
-        .then_some(fit.mounting)
+        let window = self.samples.iter().copied().collect();
+        self.fit = Some((AxisFit::new(window, current, self.params), current));
+        None
     }
 }
