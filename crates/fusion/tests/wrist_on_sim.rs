@@ -209,3 +209,45 @@ fn misplaced_sensors_are_corrected_by_the_axis_fit_up_to_the_unseeable_offset() 
         later.rmse_offset_free_deg
     );
 }
+
+#[test]
+fn any_mounting_is_found_from_every_direction_and_a_one_axis_rig_is_refused() {
+    let out = simulate("free-wrist-unknown-mounting", |_| {});
+    let roles = Roles::resolve(&out.recording, None, None).unwrap();
+    let input = TwoSensorInput::from_recording(&out.recording, roles);
+    let (series, fit) = wrist::run_with_axes(&input, &WristParams::default(), AxisSearch::Any);
+    assert!(fit.unwrap().identified, "{fit:?}");
+    let truth: Vec<TruthSample> = out
+        .truth
+        .iter()
+        .map(|t| TruthSample {
+            time_s: t.time_s,
+            flexion_deg: t.flexion_deg,
+        })
+        .collect();
+    // The flexion axis's sign is unknown with an unknown mounting: score both.
+    let flipped: Vec<_> = series
+        .samples
+        .iter()
+        .map(|a| jointlab_fusion::AngleSample {
+            flexion_deg: -a.flexion_deg,
+            ..*a
+        })
+        .collect();
+    let rmse = score(&series.samples, &truth, 0.0)
+        .rmse_offset_free_deg
+        .min(score(&flipped, &truth, 0.0).rmse_offset_free_deg);
+    assert!(rmse <= 1.5, "{rmse:.2}");
+    // The nominal mounting is far off here.
+    let nominal = run(&out, Method::Best, 0.0).1;
+    assert!(nominal.rmse_offset_free_deg > 10.0 * rmse);
+
+    // One arm static, the other turning about one axis: not identifiable.
+    let rig = simulate("pan-tilt-250ms", |_| {});
+    let roles = Roles::resolve(&rig.recording, None, None).unwrap();
+    let input = TwoSensorInput::from_recording(&rig.recording, roles);
+    let (_, fit) = wrist::run_with_axes(&input, &WristParams::default(), AxisSearch::Any);
+    let fit = fit.unwrap();
+    assert!(!fit.identified, "{fit:?}");
+    assert!(fit.problem(&Default::default()).is_some());
+}
