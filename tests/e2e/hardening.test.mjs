@@ -195,8 +195,9 @@ test('a serial stream of random bytes for 60 s: counted as garbage, the app stay
 });
 
 test(`eight sensors at 100 Hz for ${STRESS_S} s: no line dropped`, { timeout: (STRESS_S + 90) * 1000 }, async () => {
-  jointlab('simulate', '--scenario', 'free-wrist', '--seed', '3', '--duration', String(STRESS_S), '-o', work);
-  const base = replayOf(join(work, 'free-wrist.rec.csv'));
+  // The 60-minute session, cut to STRESS_S (free-wrist lasts only 120 s whatever --duration says).
+  jointlab('simulate', '--scenario', 'session-60min', '--seed', '3', '--duration', String(STRESS_S), '-o', work);
+  const base = replayOf(join(work, 'session-60min.rec.csv'));
   const lines = [];
   for (const [offset, line] of base) {
     for (let batch = 1; batch <= 4; batch += 1) lines.push([offset + batch * 0.5, line.replace(/^1([12]),/, `${batch}$1,`)]);
@@ -232,6 +233,8 @@ test(`eight sensors at 100 Hz for ${STRESS_S} s: no line dropped`, { timeout: (S
   console.log('eight sensors:', JSON.stringify(figures));
   // The simulated link corrupts a few lines (they are counted as malformed); none is lost.
   assert.equal(counts.packets + counts.malformed, counts.delivered, `every delivered line decoded or counted: ${JSON.stringify(figures)}`);
+  // Eight sensors at 100 Hz for the whole time (the replay really lasts STRESS_S).
+  assert.ok(counts.delivered > 8 * 100 * STRESS_S * 0.95, `lines for ${STRESS_S} s: ${counts.delivered}`);
   // A freeze fails; smoothness is the performance test's to judge (its best
   // window of five): over 5 minutes this machine's slow spells alone have
   // produced single tasks near 0.9 s.

@@ -22,12 +22,13 @@ const MEASURE_S = Number(process.env.PERF_SECONDS ?? 60);
 const WINDOWS = 5;
 const app = useServedApp();
 
-/** Four sensors: a simulated pair (11, 12) and the same pair again as 21, 22. */
+/** Four sensors: a simulated pair (11, 12) and the same pair again as 21, 22,
+ * long enough for every window (the 60-minute session: free-wrist lasts 120 s). */
 function fourSensorReplay() {
   const work = mkdtempSync(join(tmpdir(), 'jointlab-perf-'));
-  jointlab('simulate', '--scenario', 'free-wrist', '--seed', '2', '--duration', String(WINDOWS * MEASURE_S + 40), '-o', work);
+  jointlab('simulate', '--scenario', 'session-60min', '--seed', '2', '--duration', String(WINDOWS * (MEASURE_S + 5) + 60), '-o', work);
   const lines = [];
-  for (const [offset, line] of replayOf(join(work, 'free-wrist.rec.csv'))) {
+  for (const [offset, line] of replayOf(join(work, 'session-60min.rec.csv'))) {
     lines.push([offset, line]);
     lines.push([offset + 2.5, line.replace(/^1([12]),/, '2$1,')]);
   }
