@@ -58,6 +58,30 @@ impl Scores {
     }
 }
 
+/// The scores of `output` or of its negation, whichever has the smaller
+/// offset-free RMSE: for methods that cannot know the flexion axis's sign
+/// (an unknown mounting).
+pub fn score_either_sign(
+    output: &[AngleSample],
+    truth: &[TruthSample],
+    min_plateau_s: f64,
+) -> Scores {
+    let as_is = score(output, truth, min_plateau_s);
+    let flipped: Vec<AngleSample> = output
+        .iter()
+        .map(|a| AngleSample {
+            flexion_deg: -a.flexion_deg,
+            ..*a
+        })
+        .collect();
+    let other = score(&flipped, truth, min_plateau_s);
+    if other.rmse_offset_free_deg < as_is.rmse_offset_free_deg {
+        other
+    } else {
+        as_is
+    }
+}
+
 /// Scores `output` against `truth`, matching samples by time (to 0.5 ms).
 /// Plateaus are runs where the truth stays within 0.01 deg for at least
 /// `min_plateau_s` (0 disables them).

@@ -136,23 +136,6 @@ impl SensorSeries {
         }
     }
 
-    /// The median of the positive intervals between samples, ms (`None`
-    /// with fewer than two samples).
-    pub fn median_interval_ms(&self) -> Option<f64> {
-        let mut intervals: Vec<i64> = self
-            .timestamp_ms
-            .windows(2)
-            .map(|w| w[1] - w[0])
-            .filter(|&d| d > 0)
-            .collect();
-        if intervals.is_empty() {
-            return None;
-        }
-        let mid = intervals.len() / 2;
-        let (_, median, _) = intervals.select_nth_unstable(mid);
-        Some(*median as f64)
-    }
-
     pub fn len(&self) -> usize {
         self.timestamp_ms.len()
     }

@@ -2,7 +2,7 @@
 //! targets: the thesis's rigs, free wrist activity, other sampling rates, a
 //! poor radio link, and the streaming form beside the offline one.
 
-use jointlab_fusion::evaluate::{score, Scores, TruthSample};
+use jointlab_fusion::evaluate::{score, score_either_sign, Scores, TruthSample};
 use jointlab_fusion::wrist::{self, AxisSearch, WristParams};
 use jointlab_fusion::{AngleSeries, Method, Roles, TwoSensorInput};
 use jointlab_sim::scenario::Setup;
@@ -15,17 +15,20 @@ fn simulate(name: &str, tweak: impl FnOnce(&mut Setup)) -> Output {
     Simulator::from_setup(setup, 1).run_to_end()
 }
 
-fn run(out: &Output, method: Method, min_plateau_s: f64) -> (AngleSeries, Scores) {
-    let roles = Roles::resolve(&out.recording, None, None).unwrap();
-    let input = TwoSensorInput::from_recording(&out.recording, roles);
-    let truth: Vec<TruthSample> = out
-        .truth
+fn truth_of(out: &Output) -> Vec<TruthSample> {
+    out.truth
         .iter()
         .map(|t| TruthSample {
             time_s: t.time_s,
             flexion_deg: t.flexion_deg,
         })
-        .collect();
+        .collect()
+}
+
+fn run(out: &Output, method: Method, min_plateau_s: f64) -> (AngleSeries, Scores) {
+    let roles = Roles::resolve(&out.recording, None, None).unwrap();
+    let input = TwoSensorInput::from_recording(&out.recording, roles);
+    let truth = truth_of(out);
     let series = method.run(&input);
     assert_eq!(series.samples.len(), input.hand.len());
     if method != Method::Thesis {
@@ -101,7 +104,7 @@ fn free_wrist_motion_within_target_and_the_clipped_shaking_is_flagged() {
     };
     assert_eq!(flagged(0.0, 60.0), 0);
     assert!(flagged(66.0, 72.5) > 20, "{}", flagged(66.0, 72.5));
-    // The still start is rest; the confidence there grows from zero only in the streaming form.
+    // The still start is rest.
     assert!(series.quality[300].rest, "{:?}", series.quality[300]);
 }
 
@@ -178,14 +181,7 @@ fn misplaced_sensors_are_corrected_by_the_axis_fit_up_to_the_unseeable_offset() 
         best.rmse_offset_free_deg
     );
     let nominal = wrist::run_with_axes(&input, &WristParams::default(), AxisSearch::None).0;
-    let truth: Vec<TruthSample> = out
-        .truth
-        .iter()
-        .map(|t| TruthSample {
-            time_s: t.time_s,
-            flexion_deg: t.flexion_deg,
-        })
-        .collect();
+    let truth = truth_of(&out);
     let without_fit = score(&nominal.samples, &truth, 0.0);
     assert!(
         best.rmse_offset_free_deg * 2.0 < without_fit.rmse_offset_free_deg,
@@ -217,26 +213,9 @@ fn any_mounting_is_found_from_every_direction_and_a_one_axis_rig_is_refused() {
     let input = TwoSensorInput::from_recording(&out.recording, roles);
     let (series, fit) = wrist::run_with_axes(&input, &WristParams::default(), AxisSearch::Any);
     assert!(fit.unwrap().identified, "{fit:?}");
-    let truth: Vec<TruthSample> = out
-        .truth
-        .iter()
-        .map(|t| TruthSample {
-            time_s: t.time_s,
-            flexion_deg: t.flexion_deg,
-        })
-        .collect();
+    let truth = truth_of(&out);
     // The flexion axis's sign is unknown with an unknown mounting: score both.
-    let flipped: Vec<_> = series
-        .samples
-        .iter()
-        .map(|a| jointlab_fusion::AngleSample {
-            flexion_deg: -a.flexion_deg,
-            ..*a
-        })
-        .collect();
-    let rmse = score(&series.samples, &truth, 0.0)
-        .rmse_offset_free_deg
-        .min(score(&flipped, &truth, 0.0).rmse_offset_free_deg);
+    let rmse = score_either_sign(&series.samples, &truth, 0.0).rmse_offset_free_deg;
     assert!(rmse <= 1.5, "{rmse:.2}");
     // The nominal mounting is far off here.
     let nominal = run(&out, Method::Best, 0.0).1;

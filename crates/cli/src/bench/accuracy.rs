@@ -7,7 +7,7 @@ use super::peers;
 use crate::input::read_recording;
 use anyhow::{Context, Result};
 use flate2::read::MultiGzDecoder;
-use jointlab_fusion::evaluate::{score, Scores, TruthSample};
+use jointlab_fusion::evaluate::{score, score_either_sign, Scores, TruthSample};
 use jointlab_fusion::{AngleSample, Calibration, Method, Roles, TwoSensorInput};
 use jointlab_protocol::recording::Recording;
 use jointlab_sim::{Scenario, Simulator};
@@ -80,14 +80,7 @@ pub fn run(args: &Args) -> Result<()> {
         let scenario =
             Scenario::by_name(name).context("a scenario the benchmark names is missing")?;
         let out = Simulator::new(scenario, args.seed).run_to_end();
-        let truth = out
-            .truth
-            .iter()
-            .map(|t| TruthSample {
-                time_s: t.time_s,
-                flexion_deg: t.flexion_deg,
-            })
-            .collect();
+        let truth = truth_of(&out);
         trials.push(Trial {
             name: name.to_owned(),
             recording: out.recording,
@@ -121,7 +114,7 @@ pub fn run(args: &Args) -> Result<()> {
             let series = method.run_calibrated(&input, &calibration);
             let s = if method == Method::BestAnyMounting {
                 // An unknown mounting leaves the flexion axis's sign and zero unknown.
-                score_sign_free(&series.samples, trial)
+                score_either_sign(&series.samples, &trial.truth, trial.min_plateau_s)
             } else {
                 score(&series.samples, &trial.truth, trial.min_plateau_s)
             };
@@ -142,7 +135,7 @@ pub fn run(args: &Args) -> Result<()> {
                 let mut label = format!("peer {}", peer.name);
                 let s = if peer.sign_free {
                     label.push_str(" (sign and offset aside)");
-                    score_sign_free(&peer.samples, trial)
+                    score_either_sign(&peer.samples, &trial.truth, trial.min_plateau_s)
                 } else {
                     score(&peer.samples, &trial.truth, trial.min_plateau_s)
                 };
@@ -153,23 +146,15 @@ pub fn run(args: &Args) -> Result<()> {
     session_drift(args.seed)
 }
 
-/// The scores of `samples` or of their negation, whichever has the smaller
-/// offset-free RMSE (for methods that cannot know the flexion axis's sign).
-fn score_sign_free(samples: &[AngleSample], trial: &Trial) -> Scores {
-    let as_is = score(samples, &trial.truth, trial.min_plateau_s);
-    let flipped: Vec<_> = samples
+/// A simulation's truth, as the scoring takes it.
+fn truth_of(out: &jointlab_sim::Output) -> Vec<TruthSample> {
+    out.truth
         .iter()
-        .map(|a| AngleSample {
-            flexion_deg: -a.flexion_deg,
-            ..*a
+        .map(|t| TruthSample {
+            time_s: t.time_s,
+            flexion_deg: t.flexion_deg,
         })
-        .collect();
-    let other = score(&flipped, &trial.truth, trial.min_plateau_s);
-    if other.rmse_offset_free_deg < as_is.rmse_offset_free_deg {
-        other
-    } else {
-        as_is
-    }
+        .collect()
 }
 
 /// The 60-minute session: each method's RMSE over the first and the last 10
@@ -177,14 +162,7 @@ fn score_sign_free(samples: &[AngleSample], trial: &Trial) -> Scores {
 fn session_drift(seed: u64) -> Result<()> {
     let scenario = Scenario::by_name("session-60min").context("session-60min scenario")?;
     let out = Simulator::new(scenario, seed).run_to_end();
-    let truth: Vec<TruthSample> = out
-        .truth
-        .iter()
-        .map(|t| TruthSample {
-            time_s: t.time_s,
-            flexion_deg: t.flexion_deg,
-        })
-        .collect();
+    let truth = truth_of(&out);
     let roles = Roles::resolve(&out.recording, None, None)
         .map_err(|e| anyhow::anyhow!("session-60min: {e}"))?;
     let input = TwoSensorInput::from_recording(&out.recording, roles);

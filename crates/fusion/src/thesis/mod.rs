@@ -165,7 +165,7 @@ mod tests {
 
 #[cfg(test)]
 mod streaming_tests {
-    use super::streaming::{StreamSample, ThesisStream};
+    use super::streaming::ThesisStream;
     use super::*;
     use crate::input::SensorSeries;
     use alloc::vec::Vec;
@@ -205,12 +205,7 @@ mod streaming_tests {
         let mut stream = ThesisStream::new(ThesisParams::default());
         let mut live = Vec::new();
         let times: Vec<f64> = input.hand_time_s().collect();
-        let sample = |s: &SensorSeries, k: usize| StreamSample {
-            own_ms: s.timestamp_ms[k] as f64,
-            aligned_ms: s.aligned_ms[k],
-            accel_g: s.accel_g[k],
-            gyro_dps: s.gyro_dps[k],
-        };
+        let sample = |s: &SensorSeries, k: usize| s.stream_sample(k);
         for (k, &time_s) in times.iter().enumerate() {
             stream.push_hand(sample(&input.hand, k), time_s, &mut |a| live.push(a));
             stream.push_forearm(sample(&input.forearm, k), &mut |a| live.push(a));

@@ -75,11 +75,6 @@ impl Vqf {
         self.state.acc_lp.retune(output, &self.coefficients.acc_lp);
     }
 
-    /// The inclination correction's time constant now, s.
-    pub fn tau_acc_s(&self) -> f64 {
-        self.tau_acc_s
-    }
-
     pub fn params(&self) -> &VqfParams {
         &self.params
     }

@@ -14,7 +14,7 @@ use crate::input::StreamSample;
 use crate::output::{AngleSample, Quality};
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
-use glam::{DQuat, DVec3};
+use glam::DQuat;
 
 /// One output: the angles of a hand sample and what is known of them.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -65,13 +65,6 @@ impl WristStream {
             refit: None,
             scratch: Vec::new(),
         }
-    }
-
-    /// Starts both sensors' estimators from known gyroscope biases, rad/s.
-    pub fn with_initial_biases(mut self, hand_rad_s: DVec3, forearm_rad_s: DVec3) -> Self {
-        self.hand = self.hand.with_initial_bias(hand_rad_s);
-        self.forearm = self.forearm.with_initial_bias(forearm_rad_s);
-        self
     }
 
     /// A hand sample; `time_s` is its output time.
@@ -157,11 +150,6 @@ impl WristStream {
         if let Some(mounting) = refit.observe(pair, self.combiner.mounting()) {
             self.combiner.set_mounting(mounting);
         }
-    }
-
-    /// The mounting in use (nominal, given, or found by the axis fit).
-    pub fn mounting(&self) -> Mounting {
-        self.combiner.mounting()
     }
 
     /// The forearm at the hand sample's instant: interpolated between the
