@@ -4,7 +4,13 @@
 // time (a task that ran 80 ms but used 5 ms of CPU was the machine pausing the
 // browser, not the page working) and its longest parts.
 // Needs a release build in dist/: `trunk build --release && node scripts/dev/long-tasks.mjs [SECONDS] [SENSORS]`.
-import { serveDist, launchBrowser, jointlab, replayOf, pageWithFakeSerial } from '../../tests/e2e/support.mjs';
+//
+// FLOOR=1: the same replay through the same fake port, but read by a
+// five-line JavaScript loop on an empty page, with JointLab not running:
+// the long tasks the test harness and the browser make on their own.
+// (Seen here: 1 to 6 a minute, 50 to 150 ms, mostly garbage collections
+// inside the fake port's own allocations; 0 with the fake port idle.)
+import { serveDist, serveEmptyPage, readPortInPage, launchBrowser, jointlab, replayOf, pageWithFakeSerial } from '../../tests/e2e/support.mjs';
 import { mkdtempSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
@@ -21,7 +27,7 @@ for (const [o, l] of replayOf(join(work, 'free-wrist.rec.csv'))) {
   }
 }
 lines.sort((a, b) => a[0] - b[0]);
-const server = await serveDist();
+const server = process.env.FLOOR ? await serveEmptyPage() : await serveDist();
 const context = await launchBrowser();
 const page = await pageWithFakeSerial(context, lines, () => {
   window.__longTasks = [];
@@ -30,7 +36,11 @@ const page = await pageWithFakeSerial(context, lines, () => {
   }).observe({ type: 'longtask', buffered: true });
 });
 await page.goto(server.url);
-await page.getByTestId('connect').click();
+if (process.env.FLOOR) {
+  await readPortInPage(page);
+} else {
+  await page.getByTestId('connect').click();
+}
 await page.waitForTimeout(22000);
 const cdp = await context.newCDPSession(page);
 const events = [];

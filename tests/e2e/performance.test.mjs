@@ -2,7 +2,9 @@
 // 100 Hz through a fake navigator.serial. Main-thread busy time under 15 %,
 // no task over 250 ms, and neither the JS heap nor the wasm memory keeps
 // growing. Long tasks over 50 ms are counted and reported (the goal is none;
-// on a quiet machine a minute has 0 to 2).
+// on a quiet machine a minute has 0 to 2), beside the harness's floor: the
+// same replay read by a few lines of JavaScript on an empty page, with no
+// app at all (`harnessFloor`), which on this machine has long tasks of its own.
 //
 // This virtual machine's speed varies from minute to minute (a fixed loop
 // takes 1.5 to 2.1 s from one run to the next), and a slow spell inflates
@@ -15,7 +17,7 @@ import assert from 'node:assert/strict';
 import { writeFileSync, mkdtempSync, mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { useServedApp, OUTPUT, jointlab, replayOf, pageWithFakeSerial } from './support.mjs';
+import { useServedApp, OUTPUT, jointlab, replayOf, pageWithFakeSerial, harnessFloor } from './support.mjs';
 
 const MEASURE_S = Number(process.env.PERF_SECONDS ?? 60);
 /** Windows measured at most (see above). */
@@ -35,7 +37,7 @@ function fourSensorReplay() {
   return lines.sort((a, b) => a[0] - b[0]);
 }
 
-test(`four sensors at 100 Hz for ${MEASURE_S} s stay smooth and bounded`, { timeout: (WINDOWS * (MEASURE_S + 5) + 60) * 1000 }, async () => {
+test(`four sensors at 100 Hz for ${MEASURE_S} s stay smooth and bounded`, { timeout: ((WINDOWS + 1) * (MEASURE_S + 5) + 90) * 1000 }, async () => {
   const lines = fourSensorReplay();
   const page = await pageWithFakeSerial(app.context, lines, () => {
     window.__longTasks = [];
@@ -84,15 +86,23 @@ test(`four sensors at 100 Hz for ${MEASURE_S} s stay smooth and bounded`, { time
     console.log(`performance, window ${w + 1}:`, JSON.stringify(figures));
     if (figures.main_thread_busy_percent < 15 && figures.longest_task_ms < 250) passed = figures;
   }
-  mkdirSync(OUTPUT, { recursive: true });
-  writeFileSync(join(OUTPUT, 'performance.json'), JSON.stringify({ windows, passed }, null, 2));
   const states = await page.$$eval('[data-testid^="sensor-status-"]', (els) => els.map((e) => e.dataset.state));
   assert.deepEqual(states, ['online', 'online', 'online', 'online']);
+  await page.close();
+  const floorTasks = await harnessFloor(app.context, lines, MEASURE_S);
+  const floor = {
+    seconds: MEASURE_S,
+    long_tasks_over_50ms: floorTasks.filter((d) => d > 50).length,
+    longest_task_ms: Math.max(0, ...floorTasks),
+    long_tasks_ms: floorTasks,
+  };
+  console.log('performance, harness floor (no app):', JSON.stringify(floor));
+  mkdirSync(OUTPUT, { recursive: true });
+  writeFileSync(join(OUTPUT, 'performance.json'), JSON.stringify({ windows, passed, floor }, null, 2));
   const best = passed ?? windows.reduce((a, b) => (a.main_thread_busy_percent < b.main_thread_busy_percent ? a : b));
   assert.ok(passed, `no window under 15 % busy with no task over 250 ms: ${JSON.stringify(windows.map((f) => [f.main_thread_busy_percent.toFixed(1), f.longest_task_ms]))}`);
   assert.ok(best.js_heap_end_bytes - best.js_heap_start_bytes < 2e6, `JS heap grew by ${best.js_heap_end_bytes - best.js_heap_start_bytes} bytes`);
   const first = windows[0];
   const last = windows[windows.length - 1];
   assert.ok(last.wasm_memory_end_bytes - first.wasm_memory_start_bytes <= 1 << 20, `wasm memory grew by ${last.wasm_memory_end_bytes - first.wasm_memory_start_bytes} bytes`);
-  await page.close();
 });

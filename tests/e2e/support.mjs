@@ -3,7 +3,7 @@
 // machine needs (root, closed network, fresh profile).
 import { createServer } from 'node:http';
 import { readFile, mkdtemp, mkdir } from 'node:fs/promises';
-import { readFileSync, existsSync } from 'node:fs';
+import { readFileSync, existsSync, mkdtempSync, writeFileSync } from 'node:fs';
 import { execFileSync } from 'node:child_process';
 import { extname, join, normalize } from 'node:path';
 import { tmpdir } from 'node:os';
@@ -140,4 +140,58 @@ export async function startDemo(page) {
   await page.getByTestId('nav-live').click();
   await page.getByTestId('demo').click();
   await page.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 10000 });
+}
+
+/** Serves one empty page of its own origin (no app, no service worker). */
+export async function serveEmptyPage() {
+  const root = mkdtempSync(join(tmpdir(), 'jointlab-empty-'));
+  writeFileSync(join(root, 'index.html'), '<!doctype html><html lang="en"><title>empty</title><p>empty</p></html>');
+  return serveDist(root);
+}
+
+/** Opens the page's (fake) port and reads it with a few lines of JavaScript, counting bytes in `window.__bytes`. */
+export async function readPortInPage(page) {
+  await page.evaluate(async () => {
+    const port = await navigator.serial.requestPort();
+    await port.open({ baudRate: 500000 });
+    const reader = port.readable.getReader();
+    window.__bytes = 0;
+    (async () => {
+      for (;;) {
+        const { value, done } = await reader.read();
+        if (done) break;
+        window.__bytes += value.length;
+      }
+    })();
+  });
+}
+
+/**
+ * The long tasks the test harness and the browser make on their own: the
+ * same replay through the same fake port for `seconds`, read by
+ * [`readPortInPage`] on an empty page, with JointLab not running. Resolves
+ * to the long tasks' durations, ms. The live view's own long tasks can only
+ * be judged against this.
+ */
+export async function harnessFloor(context, lines, seconds) {
+  const server = await serveEmptyPage();
+  const page = await pageWithFakeSerial(context, lines, () => {
+    window.__longTasks = [];
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longTasks.push(e.duration);
+    }).observe({ type: 'longtask', buffered: true });
+  });
+  try {
+    await page.goto(server.url);
+    await readPortInPage(page);
+    await page.waitForTimeout(2000);
+    const before = await page.evaluate(() => window.__longTasks.length);
+    await page.waitForTimeout(seconds * 1000);
+    const tasks = await page.evaluate((n) => window.__longTasks.slice(n), before);
+    if ((await page.evaluate(() => window.__bytes)) === 0) throw new Error('the empty page read nothing from the fake port');
+    return tasks;
+  } finally {
+    await page.close();
+    await server.close();
+  }
 }
