@@ -14,7 +14,7 @@ if [ "${1:-}" = peers ]; then
   golden=crates/fusion/tests/golden
   work=$(mktemp -d)
   "$python" bench/peers/golden.py ../shared/data/real/song-pitch_slow.rec.csv.gz "$golden/vqf-song-pitch.csv" 1500
-  cargo run --release --quiet -p jointlab-cli -- simulate --scenario pan-tilt-250ms --seed 1 --duration 30 -o "$work" >/dev/null
+  cargo run --release --quiet -p jointlab-cli -- simulate --scenario pan-tilt-250ms --seed 1 -o "$work" >/dev/null
   # The simulated units' gyroscope offsets (2.6 deg/s) exceed VQF's default 2 deg/s clip.
   "$python" bench/peers/golden.py "$work/pan-tilt-250ms.rec.csv" "$golden/vqf-pan-tilt.csv" 1500 biasClip=10
   gzip -9 -f "$golden"/vqf-*.csv

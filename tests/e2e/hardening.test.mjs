@@ -195,7 +195,7 @@ test('a serial stream of random bytes for 60 s: counted as garbage, the app stay
 });
 
 test(`eight sensors at 100 Hz for ${STRESS_S} s: no line dropped`, { timeout: (STRESS_S + 90) * 1000 }, async () => {
-  // The 60-minute session, cut to STRESS_S (free-wrist lasts only 120 s whatever --duration says).
+  // The 60-minute session, cut to STRESS_S (free-wrist lasts only 120 s).
   jointlab('simulate', '--scenario', 'session-60min', '--seed', '3', '--duration', String(STRESS_S), '-o', work);
   const base = replayOf(join(work, 'session-60min.rec.csv'));
   const lines = [];

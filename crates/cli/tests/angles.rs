@@ -1,38 +1,8 @@
 //! `jointlab angles`, run as the real binary on simulated recordings.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn jointlab(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_jointlab"))
-        .args(args)
-        .output()
-        .expect("the jointlab binary runs")
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("jointlab-angles-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn simulate(scenario: &str, dir: &Path) -> PathBuf {
-    let out = jointlab(&[
-        "simulate",
-        "--scenario",
-        scenario,
-        "--seed",
-        "1",
-        "-o",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    dir.join(format!("{scenario}.rec.csv"))
-}
+use common::{jointlab, simulate, temp_dir};
 
 fn rows(csv: &str) -> Vec<Vec<f64>> {
     csv.lines()

@@ -1,20 +1,13 @@
 //! `jointlab inspect`, run as the real binary on files written here.
 
+mod common;
+
+use common::{jointlab, temp_dir};
 use serde_json::Value;
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn jointlab(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_jointlab"))
-        .args(args)
-        .output()
-        .expect("the jointlab binary runs")
-}
 
 fn temp_file(name: &str, contents: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("jointlab-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
+    let path = temp_dir("inspect").join(name);
     std::fs::write(&path, contents).unwrap();
     path
 }

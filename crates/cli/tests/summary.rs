@@ -1,18 +1,13 @@
 //! `jointlab summary DIR`, run as the real binary on a folder of simulated
 //! recordings (known repetitions) and one file that is not a recording.
 
-use std::process::Command;
+mod common;
 
-fn jointlab(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_jointlab"))
-        .args(args)
-        .output()
-        .expect("the jointlab binary runs")
-}
+use common::jointlab;
 
 #[test]
 fn one_row_per_recording_with_repetitions_and_errors() {
-    let dir = std::env::temp_dir().join(format!("jointlab-summary-{}", std::process::id()));
+    let dir = common::temp_dir("summary");
     let sub = dir.join("session-2");
     std::fs::create_dir_all(&sub).unwrap();
     for (folder, seed) in [(&dir, "1"), (&sub, "2")] {
