@@ -6,7 +6,7 @@
 
 use super::trace_plot::{PlotData, Trace, TracePlot, COLOURS};
 use crate::study::{local_time, StudyState};
-use jointlab_fusion::thesis::{self, ThesisParams};
+use jointlab_fusion::wrist::{self, WristParams};
 use jointlab_fusion::{AngleSeries, Method, SensorSeries, TwoSensorInput};
 use jointlab_study::analysis::clock;
 use jointlab_study::analysis::report::{ReportParams, TrialReport};
@@ -20,7 +20,8 @@ pub struct TrialAnalysis {
     pub input: TwoSensorInput,
     pub best: AngleSeries,
     pub thesis: AngleSeries,
-    /// Each sensor's own angle about y (thesis method), (s, deg).
+    /// Each sensor's own angle about y (the best method's estimator, as the
+    /// live view shows it), (s, deg).
     pub own: [Vec<(f64, f64)>; 2],
 }
 
@@ -40,12 +41,11 @@ impl TrialAnalysis {
         // Both sensors on the common time base (each has its own clock),
         // from the first hand sample, as the flexion's time axis.
         let first_ms = input.hand.aligned_ms.first().copied().unwrap_or(0.0);
+        let clip_dps = wrist::gyro_clip_dps(&input.scale);
         let own = |s: &SensorSeries| -> Vec<(f64, f64)> {
-            let angles = thesis::sensor_angles(s, &ThesisParams::default());
-            s.aligned_ms
+            wrist::sensor::track_series(s, &WristParams::default(), clip_dps)
                 .iter()
-                .zip(angles.about_y_deg)
-                .map(|(&t, a)| ((t - first_ms) / 1000.0, a))
+                .map(|e| ((e.aligned_ms - first_ms) / 1000.0, e.about_y_deg()))
                 .collect()
         };
         Ok(TrialAnalysis {

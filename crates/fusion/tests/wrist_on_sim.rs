@@ -230,3 +230,28 @@ fn any_mounting_is_found_from_every_direction_and_a_one_axis_rig_is_refused() {
     assert!(!fit.identified, "{fit:?}");
     assert!(fit.problem(&Default::default()).is_some());
 }
+
+#[test]
+fn each_sensors_own_angle_comes_for_every_sample_and_agrees_with_the_thesis_at_rest() {
+    let out = simulate("precise", |_| {});
+    let roles = Roles::resolve(&out.recording, None, None).unwrap();
+    let input = TwoSensorInput::from_recording(&out.recording, roles);
+    let clip = wrist::gyro_clip_dps(&input.scale);
+    for series in [&input.hand, &input.forearm] {
+        let estimates = wrist::sensor::track_series(series, &WristParams::default(), clip);
+        assert_eq!(estimates.len(), series.len());
+        assert!(estimates
+            .windows(2)
+            .all(|w| w[0].aligned_ms <= w[1].aligned_ms));
+        // The thesis filter reads the accelerometer alone at rest: both agree there.
+        let thesis = jointlab_fusion::thesis::sensor_angles(series, &Default::default());
+        let mut differences: Vec<f64> = estimates
+            .iter()
+            .zip(&thesis.about_y_deg)
+            .map(|(e, t)| jointlab_fusion::angles::wrap_180(e.about_y_deg() - t).abs())
+            .collect();
+        differences.sort_by(f64::total_cmp);
+        let median = differences[differences.len() / 2];
+        assert!(median < 1.0, "median difference {median:.2} deg");
+    }
+}

@@ -6,7 +6,7 @@
 
 use super::declip::{Declipper, Timed};
 use super::WristParams;
-use crate::input::StreamSample;
+use crate::input::{SensorSeries, StreamSample};
 use crate::vqf::{Vqf, STANDARD_GRAVITY_M_S2};
 use alloc::vec::Vec;
 use glam::{DQuat, DVec3};
@@ -45,6 +45,25 @@ impl SensorEstimate {
         let up = self.orientation.inverse() * DVec3::Z;
         libm::atan2(up.z, up.x).to_degrees()
     }
+}
+
+/// A whole series through one tracker, forwards: every sample's estimate,
+/// in order. What the live view shows for each sensor, for a stored trial.
+pub fn track_series(
+    series: &SensorSeries,
+    params: &WristParams,
+    clip_dps: f64,
+) -> Vec<SensorEstimate> {
+    let mut tracker = SensorTracker::new(*params, clip_dps);
+    let mut estimates = Vec::with_capacity(series.len());
+    let first_ms = series.aligned_ms.first().copied().unwrap_or(0.0);
+    for k in 0..series.len() {
+        let sample = series.stream_sample(k);
+        let time_s = (sample.aligned_ms - first_ms) / 1000.0;
+        tracker.push(sample, time_s, &mut |e| estimates.push(e));
+    }
+    tracker.flush(&mut |e| estimates.push(e));
+    estimates
 }
 
 #[derive(Clone, Debug)]
