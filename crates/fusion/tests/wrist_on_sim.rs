@@ -115,6 +115,8 @@ fn the_streaming_form_stays_within_one_and_a_half_times_the_offline_error() {
         ("butterfly-fast", 0.3),
         ("precise", 2.0),
         ("free-wrist", 0.0),
+        // The causal axis fit must adopt the misplaced poor units' axes.
+        ("free-wrist-poor-moving", 0.0),
     ] {
         let out = simulate(name, |_| {});
         let offline = run(&out, Method::Best, plateau_s).1;

@@ -14,6 +14,12 @@ use alloc::collections::VecDeque;
 const STRIDE_S: f64 = 0.1;
 /// Fits are not trusted beyond this from the nominal mounting, deg.
 const MAX_FROM_NOMINAL_DEG: f64 = 35.0;
+/// The largest residual that still counts as the universal joint, deg.
+/// Above the offline fit's 3 deg: causal orientations are rougher (no
+/// backward pass, the bias still being learnt), so the same joint fits
+/// less tightly. Poor units with a moving start fit at 3.1 to 3.9 deg and
+/// were never adopted at 3; the nominal-distance check above still guards.
+const MAX_RESIDUAL_DEG: f64 = 4.5;
 
 #[derive(Clone, Debug)]
 pub struct AxisRefit {
@@ -35,6 +41,7 @@ impl Default for AxisRefit {
             next_fit_s: None,
             params: AxisParams {
                 iterations: 6,
+                max_residual_deg: MAX_RESIDUAL_DEG,
                 ..AxisParams::default()
             },
             fit: None,
