@@ -87,5 +87,6 @@ for (const t of tasks.filter((t, k) => k === 0 || tasks[k - 1].ts + tasks[k - 1]
     });
   console.log(`${(t.dur / 1000).toFixed(1)} ms wall, ${((t.tdur ?? 0) / 1000).toFixed(1)} ms cpu: ${parts.join('; ')}`);
 }
+if (process.env.FLOOR) console.log('floor page read', await page.evaluate(() => window.__bytes), 'bytes');
 await context.close();
 await server.close();

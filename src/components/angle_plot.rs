@@ -1,6 +1,7 @@
 //! The live plot: the wrist flexion and each sensor's own angle over the
 //! last seconds, drawn with plotters on a canvas.
 
+use super::deferred::DeferredDraw;
 use super::plot_frame::{self, Frame, PlotArea};
 use crate::live::LiveSnapshot;
 use leptos::html::Canvas;
@@ -11,9 +12,19 @@ use plotters_canvas::CanvasBackend;
 #[component]
 pub fn AnglePlot(snapshot: RwSignal<LiveSnapshot>) -> impl IntoView {
     let canvas = NodeRef::<Canvas>::new();
+    let deferred = DeferredDraw::default();
+    // Drawn in a task of its own (see `deferred`), with the data as it is then.
     Effect::new(move |_| {
-        let Some(canvas) = canvas.get() else { return };
-        snapshot.with(|s| draw(&canvas, s));
+        snapshot.track();
+        if canvas.get().is_none() {
+            return;
+        }
+        deferred.request(move || {
+            let Some(canvas) = canvas.try_get_untracked().flatten() else {
+                return;
+            };
+            snapshot.try_with_untracked(|s| draw(&canvas, s));
+        });
     });
     view! {
         <canvas node_ref=canvas class="angle-plot" width="900" height="320" aria-label="Flexion and each sensor's own angle over the last 20 seconds"></canvas>

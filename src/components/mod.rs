@@ -2,6 +2,7 @@
 
 pub mod about;
 pub mod angle_plot;
+pub mod deferred;
 pub mod nav;
 pub mod patient_form;
 pub mod patient_select;

@@ -75,68 +75,79 @@ fn SensorCard(id: SensorId, controller: LiveController) -> impl IntoView {
 /// figures 4.8 to 4.11: a flat line at 0.01 s, with spikes where packets were lost.
 #[component]
 fn IntervalPlot(id: SensorId, controller: LiveController) -> impl IntoView {
-    use super::plot_frame::{self, Frame, PlotArea};
+    use super::deferred::DeferredDraw;
     use leptos::html::Canvas;
-    use plotters::prelude::*;
-    use plotters_canvas::CanvasBackend;
     let canvas = NodeRef::<Canvas>::new();
     let snapshot = controller.snapshot;
+    let deferred = DeferredDraw::default();
     // Redrawn on every 5th refresh (2 Hz): the intervals change slowly, and
     // the main thread stays free for the stream. Each sensor on its own
     // refresh of the five, so eight sensors' plots are not all drawn in one
     // task: 2 x batch + sensor spreads ids 11 to 42 at most two to a refresh.
+    // Each drawing is a task of its own, too (see `deferred`).
     let phase = (2 * u32::from(id.batch) + u32::from(id.sensor)) % 5;
     Effect::new(move |refreshes: Option<u32>| {
+        snapshot.track();
         let refreshes = refreshes.map_or(0, |n| n.wrapping_add(1));
-        let Some(canvas) = canvas.get() else {
-            return refreshes;
-        };
-        snapshot.with(|s| {
-            if refreshes % 5 != phase {
-                return;
-            }
-            let Some(view) = s.sensor(id) else { return };
-            let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) else {
-                return;
-            };
-            let root = backend.into_drawing_area();
-            let _ = root.fill(&WHITE);
-            let top = view.intervals_s.iter().copied().fold(0.03f64, f64::max) * 1.1;
-            let count = view.intervals_s.len().max(1);
-            let Ok(mut chart) = ChartBuilder::on(&root)
-                .margin(4)
-                .x_label_area_size(16)
-                .y_label_area_size(40)
-                .build_cartesian_2d(0..count, 0.0..top)
-            else {
-                return;
-            };
-            let Some(ctx) = plot_frame::context(&canvas) else {
-                return;
-            };
-            let area = PlotArea::from_pixels(
-                chart.plotting_area().get_pixel_range(),
-                0.0..count as f64,
-                0.0..top,
-            );
-            let frame = Frame {
-                x_desc: "",
-                y_desc: "",
-                x_ticks: 3,
-                y_ticks: 3,
-                x_grid: false,
-            };
-            plot_frame::draw_grid(&ctx, &area, &frame);
-            let _ = chart.draw_series(LineSeries::new(
-                view.intervals_s.iter().copied().enumerate(),
-                RGBColor(11, 92, 173),
-            ));
-            let _ = root.present();
-            plot_frame::draw_axes(&ctx, &area, &frame);
-        });
+        if refreshes % 5 == phase && canvas.get().is_some() {
+            deferred.request(move || {
+                let Some(canvas) = canvas.try_get_untracked().flatten() else {
+                    return;
+                };
+                snapshot.try_with_untracked(|s| {
+                    if let Some(view) = s.sensor(id) {
+                        draw_intervals(&canvas, &view.intervals_s);
+                    }
+                });
+            });
+        }
         refreshes
     });
     view! {
         <canvas node_ref=canvas class="interval-plot" width="260" height="90" aria-label=format!("seconds per sample of sensor {id}")></canvas>
     }
+}
+
+/// The seconds-per-sample plot of `intervals_s`, oldest first.
+fn draw_intervals(canvas: &web_sys::HtmlCanvasElement, intervals_s: &[f64]) {
+    use super::plot_frame::{self, Frame, PlotArea};
+    use plotters::prelude::*;
+    use plotters_canvas::CanvasBackend;
+    let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) else {
+        return;
+    };
+    let root = backend.into_drawing_area();
+    let _ = root.fill(&WHITE);
+    let top = intervals_s.iter().copied().fold(0.03f64, f64::max) * 1.1;
+    let count = intervals_s.len().max(1);
+    let Ok(mut chart) = ChartBuilder::on(&root)
+        .margin(4)
+        .x_label_area_size(16)
+        .y_label_area_size(40)
+        .build_cartesian_2d(0..count, 0.0..top)
+    else {
+        return;
+    };
+    let Some(ctx) = plot_frame::context(canvas) else {
+        return;
+    };
+    let area = PlotArea::from_pixels(
+        chart.plotting_area().get_pixel_range(),
+        0.0..count as f64,
+        0.0..top,
+    );
+    let frame = Frame {
+        x_desc: "",
+        y_desc: "",
+        x_ticks: 3,
+        y_ticks: 3,
+        x_grid: false,
+    };
+    plot_frame::draw_grid(&ctx, &area, &frame);
+    let _ = chart.draw_series(LineSeries::new(
+        intervals_s.iter().copied().enumerate(),
+        RGBColor(11, 92, 173),
+    ));
+    let _ = root.present();
+    plot_frame::draw_axes(&ctx, &area, &frame);
 }
