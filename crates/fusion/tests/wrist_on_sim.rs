@@ -114,6 +114,9 @@ fn the_streaming_form_stays_within_one_and_a_half_times_the_offline_error() {
         ("pan-tilt-250ms", 0.1),
         ("butterfly-fast", 0.3),
         ("precise", 2.0),
+        // Both arms turning together for 80 s: a gyroscope scale error's
+        // lag, which only the offline form's backward pass cancels.
+        ("steppers-synchronized", 0.3),
         ("free-wrist", 0.0),
         // The causal axis fit must adopt the misplaced poor units' axes.
         ("free-wrist-poor-moving", 0.0),

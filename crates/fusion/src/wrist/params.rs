@@ -11,6 +11,14 @@ pub struct WristParams {
     /// detected; and with no still start the bias must be learnt in motion,
     /// so its initial uncertainty is 3 deg/s rather than 0.5.
     pub vqf: VqfParams,
+    /// The causal form's inclination time constant, s (the offline form
+    /// keeps `vqf.tau_acc_s`). A gyroscope's scale error makes a filter lag
+    /// by about rate × error × tau; the offline form cancels that lag by
+    /// pairing a forward and a backward pass, the causal form cannot, so it
+    /// leans on the accelerometer sooner. Its errors then show more (3 s
+    /// read the thesis's synchronised steppers 1.56 times the offline
+    /// error; 1.5 s, 1.43 times).
+    pub streaming_tau_acc_s: f64,
     /// The bias's initial uncertainty when a pass starts from a bias an
     /// earlier pass learnt (the offline form), deg/s.
     pub seeded_bias_sigma_dps: f64,
@@ -61,6 +69,7 @@ impl Default for WristParams {
                 bias_sigma_init_dps: 3.0,
                 ..VqfParams::default()
             },
+            streaming_tau_acc_s: 1.5,
             seeded_bias_sigma_dps: 0.5,
             fast_tau_acc_s: 0.2,
             fast_max_rate_dps: 30.0,
@@ -75,6 +84,20 @@ impl Default for WristParams {
             forearm_wait_s: 0.1,
             declip_max_s: 0.12,
             settle_s: 2.0,
+        }
+    }
+}
+
+impl WristParams {
+    /// The settings of each sensor's estimator in the causal form: VQF at
+    /// `streaming_tau_acc_s`.
+    pub fn causal(self) -> Self {
+        Self {
+            vqf: VqfParams {
+                tau_acc_s: self.streaming_tau_acc_s,
+                ..self.vqf
+            },
+            ..self
         }
     }
 }

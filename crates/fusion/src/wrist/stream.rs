@@ -55,10 +55,11 @@ impl WristStream {
     /// With the sensors mounted as `mounting` says (an axis calibration's
     /// result), kept as it is.
     pub fn with_mounting(params: WristParams, clip_dps: f64, mounting: Mounting) -> Self {
+        let causal = params.causal();
         Self {
             params,
-            hand: SensorTracker::new(params, clip_dps),
-            forearm: SensorTracker::new(params, clip_dps),
+            hand: SensorTracker::new(causal, clip_dps),
+            forearm: SensorTracker::new(causal, clip_dps),
             waiting: VecDeque::new(),
             forearm_recent: VecDeque::new(),
             combiner: Combiner::new(params, mounting),
