@@ -1,15 +1,17 @@
 //! The dongle's poll against a register-level nRF24L01+ model.
 
 use app::dongle::{Dongle, LineFormat, Polled};
+use device_models::fixtures::packet;
 use device_models::hal::{CountingDelay, RadioCe, RadioSpi};
 use device_models::nrf24::Nrf24Model;
-use jointlab_protocol::packet::{Packet, SensorId, Status};
 use jointlab_protocol::radio::RadioPacket;
 use jointlab_protocol::report::DongleReport;
 use std::cell::RefCell;
 use std::rc::Rc;
 
 const ADDRESS: [u8; 5] = *b"JLab1";
+/// Any timestamp does; a negative one checks the sign survives the radio.
+const TIMESTAMP_MS: i16 = -12_345;
 
 fn dongle(format: LineFormat) -> (Rc<RefCell<Nrf24Model>>, Dongle<RadioSpi, RadioCe>) {
     let radio = Rc::new(RefCell::new(Nrf24Model::default()));
@@ -23,21 +25,6 @@ fn dongle(format: LineFormat) -> (Rc<RefCell<Nrf24Model>>, Dongle<RadioSpi, Radi
     (radio, d)
 }
 
-fn packet(id: u8, sequence: u16) -> Packet {
-    Packet {
-        id: SensorId::from_number(id).unwrap(),
-        timestamp_ms: -12_345,
-        accel: [68, 213, 16_283],
-        gyro: [-103, -120, 42],
-        mag: [123, -28, 194],
-        status: Some(Status {
-            sequence,
-            battery_percent: Some(87),
-            flags: 0,
-        }),
-    }
-}
-
 fn air(radio: &Rc<RefCell<Nrf24Model>>, payload: &[u8]) {
     assert!(
         radio.borrow_mut().air_receive(ADDRESS, payload),
@@ -48,12 +35,12 @@ fn air(radio: &Rc<RefCell<Nrf24Model>>, payload: &[u8]) {
 #[test]
 fn prints_the_v2_line_with_the_packets_crc() {
     let (radio, mut d) = dongle(LineFormat::V2);
-    let radio_packet = RadioPacket::from_packet(&packet(11, 513)).unwrap();
+    let radio_packet = RadioPacket::from_packet(&packet(11, 513, TIMESTAMP_MS)).unwrap();
     air(&radio, radio_packet.as_bytes());
     let mut out = String::new();
     assert_eq!(
         d.poll(&mut out, &mut CountingDelay::default()),
-        Polled::Packet(packet(11, 513))
+        Polled::Packet(packet(11, 513, TIMESTAMP_MS))
     );
     assert_eq!(
         out,
@@ -73,7 +60,9 @@ fn prints_the_thesis_v1_line_when_so_configured() {
     let (radio, mut d) = dongle(LineFormat::V1);
     air(
         &radio,
-        RadioPacket::from_packet(&packet(12, 0)).unwrap().as_bytes(),
+        RadioPacket::from_packet(&packet(12, 0, TIMESTAMP_MS))
+            .unwrap()
+            .as_bytes(),
     );
     let mut out = String::new();
     d.poll(&mut out, &mut CountingDelay::default());
@@ -90,13 +79,15 @@ fn counts_corrupted_and_dropped_packets_and_reports_them() {
         // 0 never arrives: one dropped across the wrap.
         air(
             &radio,
-            RadioPacket::from_packet(&packet(11, sequence))
+            RadioPacket::from_packet(&packet(11, sequence, TIMESTAMP_MS))
                 .unwrap()
                 .as_bytes(),
         );
         d.poll(&mut out, &mut delay);
     }
-    let mut damaged = *RadioPacket::from_packet(&packet(12, 7)).unwrap().as_bytes();
+    let mut damaged = *RadioPacket::from_packet(&packet(12, 7, TIMESTAMP_MS))
+        .unwrap()
+        .as_bytes();
     damaged[10] ^= 0x40;
     air(&radio, &damaged);
     assert_eq!(d.poll(&mut out, &mut delay), Polled::Corrupted);
@@ -104,7 +95,7 @@ fn counts_corrupted_and_dropped_packets_and_reports_them() {
     for sequence in [100u16, 104, 103] {
         air(
             &radio,
-            RadioPacket::from_packet(&packet(12, sequence))
+            RadioPacket::from_packet(&packet(12, sequence, TIMESTAMP_MS))
                 .unwrap()
                 .as_bytes(),
         );

@@ -13,10 +13,12 @@
 //! | [`mpu9150`] | MPU-9150: the motion registers and the AK8975 behind the bypass |
 //! | [`nrf24`] | nRF24L01+: registers, commands, the TX and RX FIFOs and the air |
 //! | [`hal`] | embedded-hal adapters over shared models |
+//! | [`fixtures`] | what the tests send through the models: a sensor's packet |
 //!
 //! Both models record what the firmware did to them (register writes,
 //! payloads sent), which is what the tests assert.
 
+pub mod fixtures;
 pub mod hal;
 pub mod mpu9150;
 pub mod nrf24;

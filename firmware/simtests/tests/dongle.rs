@@ -1,24 +1,9 @@
 //! The dongle's ELF in simavr at 16 MHz: payloads arrive through the
 //! nRF24L01+ model, lines come out of the UART.
 
-use jointlab_protocol::packet::{Packet, SensorId, Status};
+use device_models::fixtures::packet;
 use jointlab_protocol::radio::RadioPacket;
 use simtests::{Board, RADIO_ADDRESS};
-
-fn packet(id: u8, sequence: u16, timestamp_ms: i16) -> Packet {
-    Packet {
-        id: SensorId::from_number(id).unwrap(),
-        timestamp_ms,
-        accel: [68, 213, 16_283],
-        gyro: [-103, -120, 42],
-        mag: [123, -28, 194],
-        status: Some(Status {
-            sequence,
-            battery_percent: Some(87),
-            flags: 0,
-        }),
-    }
-}
 
 /// Boots the dongle until its radio listens.
 fn listening(v1_jumper: bool) -> Board {
