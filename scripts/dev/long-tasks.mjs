@@ -19,9 +19,9 @@ const SECONDS = Number(process.argv[2] ?? 60);
 /** 4 or 8: the simulated pair 11, 12 repeated as 21, 22 (and 31, 32, 41, 42). */
 const SENSORS = Number(process.argv[3] ?? 4);
 const work = mkdtempSync(join(tmpdir(), 'long-tasks-'));
-jointlab('simulate', '--scenario', 'free-wrist', '--seed', '2', '--duration', String(SECONDS + 40), '-o', work);
+jointlab('simulate', '--scenario', 'session-60min', '--seed', '2', '--duration', String(SECONDS + 40), '-o', work);
 const lines = [];
-for (const [o, l] of replayOf(join(work, 'free-wrist.rec.csv'))) {
+for (const [o, l] of replayOf(join(work, 'session-60min.rec.csv'))) {
   for (let batch = 1; batch <= SENSORS / 2; batch++) {
     lines.push([o + 2.5 * (batch - 1), l.replace(/^1([12]),/, `${batch}$1,`)]);
   }
