@@ -10,7 +10,7 @@
 // the long tasks the test harness and the browser make on their own.
 // (Seen here: 1 to 6 a minute, 50 to 150 ms, mostly garbage collections
 // inside the fake port's own allocations; 0 with the fake port idle.)
-import { serveDist, serveEmptyPage, readPortInPage, launchBrowser, jointlab, replayOf, pageWithFakeSerial } from '../../tests/e2e/support.mjs';
+import { serveDist, serveEmptyPage, readPortInPage, launchBrowser, jointlab, replayOf, asSensorPairs, pageWithFakeSerial, recordLongTasks } from '../../tests/e2e/support.mjs';
 import { mkdtempSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
@@ -20,21 +20,10 @@ const SECONDS = Number(process.argv[2] ?? 60);
 const SENSORS = Number(process.argv[3] ?? 4);
 const work = mkdtempSync(join(tmpdir(), 'long-tasks-'));
 jointlab('simulate', '--scenario', 'session-60min', '--seed', '2', '--duration', String(SECONDS + 40), '-o', work);
-const lines = [];
-for (const [o, l] of replayOf(join(work, 'session-60min.rec.csv'))) {
-  for (let batch = 1; batch <= SENSORS / 2; batch++) {
-    lines.push([o + 2.5 * (batch - 1), l.replace(/^1([12]),/, `${batch}$1,`)]);
-  }
-}
-lines.sort((a, b) => a[0] - b[0]);
+const lines = asSensorPairs(replayOf(join(work, 'session-60min.rec.csv')), SENSORS / 2, 2.5);
 const server = process.env.FLOOR ? await serveEmptyPage() : await serveDist();
 const context = await launchBrowser();
-const page = await pageWithFakeSerial(context, lines, () => {
-  window.__longTasks = [];
-  new PerformanceObserver((list) => {
-    for (const e of list.getEntries()) window.__longTasks.push([e.startTime, e.duration]);
-  }).observe({ type: 'longtask', buffered: true });
-});
+const page = await pageWithFakeSerial(context, lines, recordLongTasks);
 await page.goto(server.url);
 if (process.env.FLOOR) {
   await readPortInPage(page);
@@ -59,7 +48,7 @@ await done;
 const mains = events.filter((e) => e.name === 'thread_name' && e.args?.name === 'CrRendererMain');
 const onThread = (m) => events.filter((e) => e.pid === m.pid && e.tid === m.tid && e.ph === 'X');
 const onMain = mains.map(onThread).sort((a, b) => b.length - a.length)[0] ?? [];
-console.log(`Long Tasks API: ${api.length} over 50 ms (${api.map(([, d]) => d.toFixed(0)).join(', ')} ms)`);
+console.log(`Long Tasks API: ${api.length} over 50 ms (${api.map((d) => d.toFixed(0)).join(', ')} ms)`);
 const isTask = (e) => e.name === 'RunTask' || e.name === 'ThreadControllerImpl::RunTask';
 const tasks = onMain.filter((e) => isTask(e) && (e.dur > 50000 || (e.tdur ?? 0) > 30000));
 console.log(`trace: ${tasks.length} tasks over 50 ms wall or 30 ms CPU in ${SECONDS} s`);

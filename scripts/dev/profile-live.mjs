@@ -2,15 +2,13 @@
 // main-thread busy, script, layout and style shares over 15 s (CDP
 // Performance metrics), then the JS sampling profile's top self times.
 // Needs a release build in dist/: `trunk build --release && node scripts/dev/profile-live.mjs`.
-import { serveDist, launchBrowser, jointlab, replayOf, pageWithFakeSerial } from '../../tests/e2e/support.mjs';
+import { serveDist, launchBrowser, jointlab, replayOf, asSensorPairs, pageWithFakeSerial } from '../../tests/e2e/support.mjs';
 import { mkdtempSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
 const work = mkdtempSync(join(tmpdir(), 'prof-'));
 jointlab('simulate', '--scenario', 'free-wrist', '--seed', '2', '--duration', '60', '-o', work);
-const lines = [];
-for (const [o, l] of replayOf(join(work, 'free-wrist.rec.csv'))) { lines.push([o, l]); lines.push([o + 2.5, l.replace(/^1([12]),/, '2$1,')]); }
-lines.sort((a, b) => a[0] - b[0]);
+const lines = asSensorPairs(replayOf(join(work, 'free-wrist.rec.csv')), 2, 2.5);
 const server = await serveDist();
 const context = await launchBrowser();
 const page = await pageWithFakeSerial(context, lines);

@@ -16,14 +16,8 @@ pub fn AnglePlot(snapshot: RwSignal<LiveSnapshot>) -> impl IntoView {
     // Drawn in a task of its own (see `deferred`), with the data as it is then.
     Effect::new(move |_| {
         snapshot.track();
-        if canvas.get().is_none() {
-            return;
-        }
-        deferred.request(move || {
-            let Some(canvas) = canvas.try_get_untracked().flatten() else {
-                return;
-            };
-            snapshot.try_with_untracked(|s| draw(&canvas, s));
+        deferred.canvas(canvas, move |canvas| {
+            snapshot.try_with_untracked(|s| draw(canvas, s));
         });
     });
     view! {

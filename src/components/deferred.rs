@@ -9,6 +9,8 @@
 //! drawn is drawn once, with the newest data: the drawing reads its data
 //! when it runs, not when it was asked for.
 
+use leptos::html::Canvas;
+use leptos::prelude::*;
 use std::cell::Cell;
 use std::rc::Rc;
 
@@ -20,7 +22,7 @@ pub struct DeferredDraw {
 
 impl DeferredDraw {
     /// Runs `draw` in a new task, unless a draw is already waiting.
-    pub fn request(&self, draw: impl FnOnce() + 'static) {
+    fn request(&self, draw: impl FnOnce() + 'static) {
         if self.pending.replace(true) {
             return;
         }
@@ -30,5 +32,22 @@ impl DeferredDraw {
             draw();
         })
         .forget();
+    }
+
+    /// Draws on `canvas` in a new task, once it is mounted. Called inside
+    /// an effect, the effect reruns when the canvas mounts.
+    pub fn canvas(
+        &self,
+        canvas: NodeRef<Canvas>,
+        draw: impl FnOnce(&web_sys::HtmlCanvasElement) + 'static,
+    ) {
+        if canvas.get().is_none() {
+            return;
+        }
+        self.request(move || {
+            if let Some(canvas) = canvas.try_get_untracked().flatten() {
+                draw(&canvas);
+            }
+        });
     }
 }

@@ -89,14 +89,11 @@ fn IntervalPlot(id: SensorId, controller: LiveController) -> impl IntoView {
     Effect::new(move |refreshes: Option<u32>| {
         snapshot.track();
         let refreshes = refreshes.map_or(0, |n| n.wrapping_add(1));
-        if refreshes % 5 == phase && canvas.get().is_some() {
-            deferred.request(move || {
-                let Some(canvas) = canvas.try_get_untracked().flatten() else {
-                    return;
-                };
+        if refreshes % 5 == phase {
+            deferred.canvas(canvas, move |canvas| {
                 snapshot.try_with_untracked(|s| {
                     if let Some(view) = s.sensor(id) {
-                        draw_intervals(&canvas, &view.intervals_s);
+                        draw_intervals(canvas, &view.intervals_s);
                     }
                 });
             });

@@ -20,8 +20,10 @@ pub struct TrialAnalysis {
     pub input: TwoSensorInput,
     pub best: AngleSeries,
     pub thesis: AngleSeries,
-    /// Each sensor's own angle about y (the best method's estimator, as the
-    /// live view shows it), (s, deg).
+    /// Each sensor's own angle about y, (s, deg): the best method's
+    /// per-sensor estimator, the one the live view shows, at the offline
+    /// form's settings (the live view's runs at the causal form's, see
+    /// `WristParams::causal`).
     pub own: [Vec<(f64, f64)>; 2],
 }
 

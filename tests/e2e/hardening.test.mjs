@@ -9,7 +9,7 @@ import { readFileSync, mkdtempSync, writeFileSync, mkdirSync, cpSync } from 'nod
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
 import { createRequire } from 'node:module';
-import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial, OUTPUT, DIST, serveDist, createPatient, startDemo } from './support.mjs';
+import { useServedApp, screenshot, jointlab, replayOf, asSensorPairs, pageWithFakeSerial, recordLongTasks, OUTPUT, DIST, serveDist, createPatient, startDemo } from './support.mjs';
 
 const app = useServedApp();
 const work = mkdtempSync(join(tmpdir(), 'jointlab-hard-'));
@@ -197,16 +197,8 @@ test('a serial stream of random bytes for 60 s: counted as garbage, the app stay
 test(`eight sensors at 100 Hz for ${STRESS_S} s: no line dropped`, { timeout: (STRESS_S + 90) * 1000 }, async () => {
   // The 60-minute session, cut to STRESS_S (free-wrist lasts only 120 s).
   jointlab('simulate', '--scenario', 'session-60min', '--seed', '3', '--duration', String(STRESS_S), '-o', work);
-  const base = replayOf(join(work, 'session-60min.rec.csv'));
-  const lines = [];
-  for (const [offset, line] of base) {
-    for (let batch = 1; batch <= 4; batch += 1) lines.push([offset + batch * 0.5, line.replace(/^1([12]),/, `${batch}$1,`)]);
-  }
-  lines.sort((a, b) => a[0] - b[0]);
-  const page = await pageWithFakeSerial(app.context, lines, () => {
-    window.__longTasks = [];
-    new PerformanceObserver((list) => { for (const e of list.getEntries()) window.__longTasks.push(e.duration); }).observe({ type: 'longtask', buffered: true });
-  });
+  const lines = asSensorPairs(replayOf(join(work, 'session-60min.rec.csv')), 4, 0.5, 0.5);
+  const page = await pageWithFakeSerial(app.context, lines, recordLongTasks);
   await page.goto(app.server.url);
   await page.getByTestId('connect').click();
   const ids = ['11', '12', '21', '22', '31', '32', '41', '42'];

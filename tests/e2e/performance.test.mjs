@@ -17,7 +17,7 @@ import assert from 'node:assert/strict';
 import { writeFileSync, mkdtempSync, mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { useServedApp, OUTPUT, jointlab, replayOf, pageWithFakeSerial, harnessFloor } from './support.mjs';
+import { useServedApp, OUTPUT, jointlab, replayOf, asSensorPairs, pageWithFakeSerial, recordLongTasks, harnessFloor } from './support.mjs';
 
 const MEASURE_S = Number(process.env.PERF_SECONDS ?? 60);
 /** Windows measured at most (see above). */
@@ -29,22 +29,12 @@ const app = useServedApp();
 function fourSensorReplay() {
   const work = mkdtempSync(join(tmpdir(), 'jointlab-perf-'));
   jointlab('simulate', '--scenario', 'session-60min', '--seed', '2', '--duration', String(WINDOWS * (MEASURE_S + 5) + 60), '-o', work);
-  const lines = [];
-  for (const [offset, line] of replayOf(join(work, 'session-60min.rec.csv'))) {
-    lines.push([offset, line]);
-    lines.push([offset + 2.5, line.replace(/^1([12]),/, '2$1,')]);
-  }
-  return lines.sort((a, b) => a[0] - b[0]);
+  return asSensorPairs(replayOf(join(work, 'session-60min.rec.csv')), 2, 2.5);
 }
 
 test(`four sensors at 100 Hz for ${MEASURE_S} s stay smooth and bounded`, { timeout: ((WINDOWS + 1) * (MEASURE_S + 5) + 90) * 1000 }, async () => {
   const lines = fourSensorReplay();
-  const page = await pageWithFakeSerial(app.context, lines, () => {
-    window.__longTasks = [];
-    new PerformanceObserver((list) => {
-      for (const e of list.getEntries()) window.__longTasks.push(e.duration);
-    }).observe({ type: 'longtask', buffered: true });
-  });
+  const page = await pageWithFakeSerial(app.context, lines, recordLongTasks);
   await page.goto(app.server.url);
   await page.getByTestId('connect').click();
   for (const id of ['11', '12', '21', '22']) {

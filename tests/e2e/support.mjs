@@ -95,6 +95,29 @@ export function replayOf(recordingPath) {
   });
 }
 
+/**
+ * `replay`, one simulated pair (sensors 11 and 12), as `pairs` pairs: the
+ * same lines again as 21 and 22, 31 and 32, ..., pair k (from 1) delayed by
+ * `firstMs + (k - 1) * spacingMs`; in time order.
+ */
+export function asSensorPairs(replay, pairs, spacingMs, firstMs = 0) {
+  const lines = [];
+  for (const [offset, line] of replay) {
+    for (let pair = 1; pair <= pairs; pair += 1) {
+      lines.push([offset + firstMs + (pair - 1) * spacingMs, line.replace(/^1([12]),/, `${pair}$1,`)]);
+    }
+  }
+  return lines.sort((a, b) => a[0] - b[0]);
+}
+
+/** An init script: every long task's duration, ms, in `window.__longTasks`. */
+export function recordLongTasks() {
+  window.__longTasks = [];
+  new PerformanceObserver((list) => {
+    for (const e of list.getEntries()) window.__longTasks.push(e.duration);
+  }).observe({ type: 'longtask', buffered: true });
+}
+
 const fakeSerialSource = readFileSync(new URL('./fake-serial.js', import.meta.url), 'utf8');
 
 /** A new page whose navigator.serial is the stand-in of fake-serial.js, replaying `lines`. */
@@ -175,12 +198,7 @@ export async function readPortInPage(page) {
  */
 export async function harnessFloor(context, lines, seconds) {
   const server = await serveEmptyPage();
-  const page = await pageWithFakeSerial(context, lines, () => {
-    window.__longTasks = [];
-    new PerformanceObserver((list) => {
-      for (const e of list.getEntries()) window.__longTasks.push(e.duration);
-    }).observe({ type: 'longtask', buffered: true });
-  });
+  const page = await pageWithFakeSerial(context, lines, recordLongTasks);
   try {
     await page.goto(server.url);
     await readPortInPage(page);
