@@ -10,6 +10,10 @@
 // the long tasks the test harness and the browser make on their own.
 // (Seen here: 1 to 6 a minute, 50 to 150 ms, mostly garbage collections
 // inside the fake port's own allocations; 0 with the fake port idle.)
+//
+// GC=1: also the garbage collections' pauses by kind (count, total,
+// longest). REPLAY_S: how many seconds of the session the replay holds
+// (default SECONDS + 40).
 import { serveDist, serveEmptyPage, readPortInPage, launchBrowser, jointlab, replayOf, asSensorPairs, pageWithFakeSerial, recordLongTasks } from '../../tests/e2e/support.mjs';
 import { mkdtempSync } from 'node:fs';
 import { join } from 'node:path';
@@ -19,7 +23,7 @@ const SECONDS = Number(process.argv[2] ?? 60);
 /** 4 or 8: the simulated pair 11, 12 repeated as 21, 22 (and 31, 32, 41, 42). */
 const SENSORS = Number(process.argv[3] ?? 4);
 const work = mkdtempSync(join(tmpdir(), 'long-tasks-'));
-jointlab('simulate', '--scenario', 'session-60min', '--seed', '2', '--duration', String(SECONDS + 40), '-o', work);
+jointlab('simulate', '--scenario', 'session-60min', '--seed', '2', '--duration', String(Number(process.env.REPLAY_S ?? SECONDS + 40)), '-o', work);
 const lines = asSensorPairs(replayOf(join(work, 'session-60min.rec.csv')), SENSORS / 2, 2.5);
 const server = process.env.FLOOR ? await serveEmptyPage() : await serveDist();
 const context = await launchBrowser();
@@ -37,7 +41,7 @@ cdp.on('Tracing.dataCollected', ({ value }) => events.push(...value));
 const done = new Promise((resolve) => cdp.once('Tracing.tracingComplete', resolve));
 await cdp.send('Tracing.start', {
   // Top-level tasks only: light enough not to cause the pauses it looks for.
-  categories: process.env.DETAIL ? 'toplevel,devtools.timeline,disabled-by-default-devtools.timeline,v8' : 'toplevel',
+  categories: process.env.DETAIL || process.env.GC ? 'toplevel,devtools.timeline,disabled-by-default-devtools.timeline,v8' : 'toplevel',
 });
 const apiBefore = await page.evaluate(() => window.__longTasks.length);
 await page.waitForTimeout(SECONDS * 1000);
@@ -75,6 +79,16 @@ for (const t of tasks.filter((t, k) => k === 0 || tasks[k - 1].ts + tasks[k - 1]
       return `${e.name}${where} ${(e.dur / 1000).toFixed(1)} ms (cpu ${((e.tdur ?? 0) / 1000).toFixed(1)})`;
     });
   console.log(`${(t.dur / 1000).toFixed(1)} ms wall, ${((t.tdur ?? 0) / 1000).toFixed(1)} ms cpu: ${parts.join('; ')}`);
+}
+if (process.env.GC) {
+  const pauses = {};
+  for (const e of onMain.filter((e) => ['MajorGC', 'MinorGC', 'V8.GCFinalizeMCReduceMemory'].includes(e.name))) {
+    const p = (pauses[e.name] ??= { count: 0, total_ms: 0, longest_ms: 0 });
+    p.count += 1;
+    p.total_ms += e.dur / 1000;
+    p.longest_ms = Math.max(p.longest_ms, e.dur / 1000);
+  }
+  for (const [name, p] of Object.entries(pauses)) console.log(`${name}: ${p.count}, ${p.total_ms.toFixed(1)} ms in all, longest ${p.longest_ms.toFixed(1)} ms`);
 }
 if (process.env.FLOOR) console.log('floor page read', await page.evaluate(() => window.__bytes), 'bytes');
 await context.close();

@@ -2,26 +2,42 @@
 // (requestPort, getPorts, connect/disconnect events; a port with open,
 // readable, writable, close, getInfo). It replays recorded dongle lines at
 // their recorded pace. Installed with Playwright's addInitScript(fn, data):
-// `data.lines` is [[offset_ms, "line\r\n"], ...]; `data.requestError` and
-// `data.openError` (DOMException names) make the picker or open() fail the
-// way Chrome does. Tests drive it through
-// window.__fakeSerial: unplug(), replug(), and read what the app asked for.
+// `data.requestError` and `data.openError` (DOMException names) make the
+// picker or open() fail the way Chrome does. The replay itself comes from
+// the binding `window.__fakeSerialReplay()` (support.mjs, packReplay): the
+// lines' bytes, each line's end and its offset in ms, each base64. Tests
+// drive it through window.__fakeSerial: unplug(), replug(), and read what
+// the app asked for.
 window.__installFakeSerial = function install(data) {
-  // The whole replay as one byte array and a table of line ends: a real
-  // port's stream makes little garbage, and neither should its stand-in.
-  const encoder = new TextEncoder();
-  const offsets = new Float64Array(data.lines.length);
-  const ends = new Uint32Array(data.lines.length);
-  const bytes = encoder.encode(data.lines.map((l) => l[1]).join(''));
-  let end = 0;
-  data.lines.forEach(([offset, line], i) => {
-    offsets[i] = offset;
-    end += encoder.encode(line).length;
-    ends[i] = end;
+  // The whole replay as one byte array and tables of line ends and
+  // offsets, outside the JavaScript heap: a real port's stream makes little
+  // garbage and keeps nothing, and neither should its stand-in.
+  // Decoded a slice at a time, each in a task of its own, so that the
+  // stand-in never makes a long task of its own.
+  const decode = async (base64) => {
+    const out = new Uint8Array((base64.length / 4) * 3);
+    let length = 0;
+    const SLICE = 1 << 20; // base64 characters, a multiple of 4
+    for (let from = 0; from < base64.length; from += SLICE) {
+      const binary = atob(base64.slice(from, from + SLICE));
+      for (let i = 0; i < binary.length; i += 1) out[length + i] = binary.charCodeAt(i);
+      length += binary.length;
+      await new Promise((resolve) => setTimeout(resolve, 0));
+    }
+    return out.slice(0, length);
+  };
+  let bytes = new Uint8Array(0);
+  let offsets = new Float64Array(0);
+  let ends = new Uint32Array(0);
+  let count = 0;
+  const loaded = window.__fakeSerialReplay().then(async (packed) => {
+    bytes = await decode(packed.bytes);
+    ends = new Uint32Array((await decode(packed.ends)).buffer);
+    offsets = new Float64Array((await decode(packed.offsets)).buffer);
+    count = ends.length;
+    state.total = count;
   });
-  const count = data.lines.length;
   const { requestError, openError } = data;
-  data = null;
   const state = { requestOptions: null, baudRate: null, granted: false, opens: 0, position: 0 };
 
   class FakePort extends EventTarget {
@@ -38,6 +54,7 @@ window.__installFakeSerial = function install(data) {
       if (this.readable) throw new DOMException('The port is already open.', 'InvalidStateError');
       if (state.unplugged) throw new DOMException('The device has been lost.', 'NetworkError');
       if (openError) throw new DOMException('Failed to open serial port.', openError);
+      await loaded;
       state.baudRate = options.baudRate;
       state.opens += 1;
       const started = performance.now();
@@ -87,7 +104,6 @@ window.__installFakeSerial = function install(data) {
     state.unplugged = false;
     serial.dispatchEvent(new Event('connect'));
   };
-  state.total = count;
   window.__fakeSerial = state;
   Object.defineProperty(Navigator.prototype, 'serial', { get: () => serial, configurable: true });
 };

@@ -203,6 +203,9 @@ test(`eight sensors at 100 Hz for ${STRESS_S} s: no line dropped`, { timeout: (S
   await page.getByTestId('connect').click();
   const ids = ['11', '12', '21', '22', '31', '32', '41', '42'];
   for (const id of ids) await page.waitForSelector(`[data-testid="sensor-status-${id}"][data-state="online"]`, { timeout: 10000 });
+  // The stream's long tasks are those from here on; the page's load (the
+  // wasm compiled, the first render) is reported apart.
+  const loadTasks = await page.evaluate(() => window.__longTasks.length);
   // Until the whole replay is delivered, then a moment for the last chunk.
   await page.waitForFunction(() => window.__fakeSerial.position === window.__fakeSerial.total, null, { timeout: (STRESS_S + 30) * 1000, polling: 1000 });
   await page.waitForTimeout(1500);
@@ -210,8 +213,9 @@ test(`eight sensors at 100 Hz for ${STRESS_S} s: no line dropped`, { timeout: (S
     const delivered = window.__fakeSerial.position;
     const packets = [...document.querySelectorAll('[data-testid^="sensor-status-"]')].reduce((n, e) => n + Number(e.dataset.packets), 0);
     const malformed = Number(document.querySelector('[data-testid="malformed-count"]').textContent.match(/\d+/)[0]);
-    return { delivered, packets, malformed, longTasks: window.__longTasks };
+    return { delivered, packets, malformed, all: window.__longTasks };
   });
+  counts.longTasks = counts.all.slice(loadTasks);
   const figures = {
     seconds: STRESS_S,
     lines_delivered: counts.delivered,
@@ -219,6 +223,8 @@ test(`eight sensors at 100 Hz for ${STRESS_S} s: no line dropped`, { timeout: (S
     malformed: counts.malformed,
     long_tasks_over_50ms: counts.longTasks.filter((d) => d > 50).length,
     longest_task_ms: Math.max(0, ...counts.longTasks),
+    long_tasks_ms: counts.longTasks,
+    load_long_tasks_ms: counts.all.slice(0, loadTasks),
   };
   mkdirSync(OUTPUT, { recursive: true });
   writeFileSync(join(OUTPUT, 'stress-8-sensors.json'), JSON.stringify(figures, null, 2));

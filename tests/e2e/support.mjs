@@ -120,13 +120,37 @@ export function recordLongTasks() {
 
 const fakeSerialSource = readFileSync(new URL('./fake-serial.js', import.meta.url), 'utf8');
 
+/**
+ * `lines` as the fake port's replay, packed: the lines' bytes, each line's
+ * end and its offset (ms), each base64. Handed to the page through a
+ * binding, not written into an init script: a script's source stays in the
+ * page's heap for good, and a replay of minutes (tens of MB as text) there
+ * made every memory-reducing garbage collection of the page mark and move
+ * it: 32 ms for 100 s of eight sensors, 146 ms for 500 s, on an empty page.
+ */
+function packReplay(lines) {
+  const text = Buffer.from(lines.map((l) => l[1]).join(''), 'latin1');
+  const offsets = new Float64Array(lines.length);
+  const ends = new Uint32Array(lines.length);
+  let end = 0;
+  lines.forEach(([offset, line], i) => {
+    offsets[i] = offset;
+    end += Buffer.byteLength(line, 'latin1');
+    ends[i] = end;
+  });
+  const base64 = (typed) => Buffer.from(typed.buffer, typed.byteOffset, typed.byteLength).toString('base64');
+  return { bytes: text.toString('base64'), ends: base64(ends), offsets: base64(offsets) };
+}
+
 /** A new page whose navigator.serial is the stand-in of fake-serial.js, replaying `lines`. */
 export async function pageWithFakeSerial(context, lines, extraInit, errors = {}) {
   const page = await context.newPage();
-  await page.addInitScript(({ source, lines, errors }) => {
+  const packed = packReplay(lines);
+  await page.exposeBinding('__fakeSerialReplay', () => packed);
+  await page.addInitScript(({ source, errors }) => {
     (0, eval)(source);
-    window.__installFakeSerial({ lines, ...errors });
-  }, { source: fakeSerialSource, lines, errors });
+    window.__installFakeSerial(errors);
+  }, { source: fakeSerialSource, errors });
   if (extraInit) await page.addInitScript(extraInit);
   return page;
 }
