@@ -8,8 +8,10 @@
 // FLOOR=1: the same replay through the same fake port, but read by a
 // five-line JavaScript loop on an empty page, with JointLab not running:
 // the long tasks the test harness and the browser make on their own.
-// (Seen here: 1 to 6 a minute, 50 to 150 ms, mostly garbage collections
-// inside the fake port's own allocations; 0 with the fake port idle.)
+// (Seen here while the replay was written into an init script, whose source
+// stayed in the page's heap: 1 to 6 a minute in slow spells, 50 to 150 ms,
+// garbage collections marking it. With the replay off the heap, the
+// longest used 3.7 ms of CPU.)
 //
 // GC=1: also the garbage collections' pauses by kind (count, total,
 // longest). REPLAY_S: how many seconds of the session the replay holds

@@ -11,9 +11,8 @@
 window.__installFakeSerial = function install(data) {
   // The whole replay as one byte array and tables of line ends and
   // offsets, outside the JavaScript heap: a real port's stream makes little
-  // garbage and keeps nothing, and neither should its stand-in.
-  // Decoded a slice at a time, each in a task of its own, so that the
-  // stand-in never makes a long task of its own.
+  // garbage and keeps nothing, and neither should its stand-in. It is
+  // decoded a slice per task, so the stand-in makes no long task either.
   const decode = async (base64) => {
     const out = new Uint8Array((base64.length / 4) * 3);
     let length = 0;
@@ -29,13 +28,11 @@ window.__installFakeSerial = function install(data) {
   let bytes = new Uint8Array(0);
   let offsets = new Float64Array(0);
   let ends = new Uint32Array(0);
-  let count = 0;
   const loaded = window.__fakeSerialReplay().then(async (packed) => {
     bytes = await decode(packed.bytes);
     ends = new Uint32Array((await decode(packed.ends)).buffer);
     offsets = new Float64Array((await decode(packed.offsets)).buffer);
-    count = ends.length;
-    state.total = count;
+    state.total = ends.length;
   });
   const { requestError, openError } = data;
   const state = { requestOptions: null, baudRate: null, granted: false, opens: 0, position: 0 };
@@ -58,7 +55,7 @@ window.__installFakeSerial = function install(data) {
       state.baudRate = options.baudRate;
       state.opens += 1;
       const started = performance.now();
-      const base = state.position < count ? offsets[state.position] : 0;
+      const base = state.position < ends.length ? offsets[state.position] : 0;
       this.readable = new ReadableStream({
         start: (controller) => {
           this.controller = controller;
@@ -66,7 +63,7 @@ window.__installFakeSerial = function install(data) {
           this.timer = setInterval(() => {
             const due = performance.now() - started + base;
             const from = state.position === 0 ? 0 : ends[state.position - 1];
-            while (state.position < count && offsets[state.position] <= due) {
+            while (state.position < ends.length && offsets[state.position] <= due) {
               state.position += 1;
             }
             const to = state.position === 0 ? 0 : ends[state.position - 1];

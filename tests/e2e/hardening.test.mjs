@@ -213,18 +213,18 @@ test(`eight sensors at 100 Hz for ${STRESS_S} s: no line dropped`, { timeout: (S
     const delivered = window.__fakeSerial.position;
     const packets = [...document.querySelectorAll('[data-testid^="sensor-status-"]')].reduce((n, e) => n + Number(e.dataset.packets), 0);
     const malformed = Number(document.querySelector('[data-testid="malformed-count"]').textContent.match(/\d+/)[0]);
-    return { delivered, packets, malformed, all: window.__longTasks };
+    return { delivered, packets, malformed, longTasks: window.__longTasks };
   });
-  counts.longTasks = counts.all.slice(loadTasks);
+  const streamTasks = counts.longTasks.slice(loadTasks);
   const figures = {
     seconds: STRESS_S,
     lines_delivered: counts.delivered,
     packets_decoded: counts.packets,
     malformed: counts.malformed,
-    long_tasks_over_50ms: counts.longTasks.filter((d) => d > 50).length,
-    longest_task_ms: Math.max(0, ...counts.longTasks),
-    long_tasks_ms: counts.longTasks,
-    load_long_tasks_ms: counts.all.slice(0, loadTasks),
+    long_tasks_over_50ms: streamTasks.filter((d) => d > 50).length,
+    longest_task_ms: Math.max(0, ...streamTasks),
+    long_tasks_ms: streamTasks,
+    load_long_tasks_ms: counts.longTasks.slice(0, loadTasks),
   };
   mkdirSync(OUTPUT, { recursive: true });
   writeFileSync(join(OUTPUT, 'stress-8-sensors.json'), JSON.stringify(figures, null, 2));

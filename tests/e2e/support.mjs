@@ -135,7 +135,7 @@ function packReplay(lines) {
   let end = 0;
   lines.forEach(([offset, line], i) => {
     offsets[i] = offset;
-    end += Buffer.byteLength(line, 'latin1');
+    end += line.length; // latin1: a byte per character
     ends[i] = end;
   });
   const base64 = (typed) => Buffer.from(typed.buffer, typed.byteOffset, typed.byteLength).toString('base64');
