@@ -3,7 +3,7 @@
 use crate::input::TwoSensorInput;
 use crate::output::AngleSeries;
 use crate::thesis::{self, ThesisParams};
-use crate::wrist::{self, AxisSearch, WristParams};
+use crate::wrist::{self, AxisSearch, UnitEvidence, WristParams};
 
 /// Offsets from the guided calibrations, in the contract's sign (the
 /// flexion the method reads in the calibration pose).
@@ -57,6 +57,18 @@ impl Method {
 
     /// Runs the method with stored calibration offsets.
     pub fn run_calibrated(self, input: &TwoSensorInput, calibration: &Calibration) -> AngleSeries {
+        self.run_with_history(input, calibration, &Default::default())
+    }
+
+    /// Runs the method with stored calibration offsets and what earlier
+    /// trials of the same units showed of their errors ([hand, forearm],
+    /// [`wrist::unit_evidence`]; the thesis method has no use for it).
+    pub fn run_with_history(
+        self,
+        input: &TwoSensorInput,
+        calibration: &Calibration,
+        history: &[UnitEvidence; 2],
+    ) -> AngleSeries {
         let params = ThesisParams {
             table_offset_deg: calibration.table_offset_deg,
             placement_offset_deg: calibration.zero_offset_deg,
@@ -67,11 +79,11 @@ impl Method {
             Method::Best | Method::BestStreaming | Method::BestAnyMounting => {
                 let params = WristParams::default();
                 let mut series = if self == Method::Best {
-                    wrist::run(input, &params)
+                    wrist::run_with_history(input, &params, AxisSearch::Nominal, history).0
                 } else if self == Method::BestAnyMounting {
-                    wrist::run_with_axes(input, &params, AxisSearch::Any).0
+                    wrist::run_with_history(input, &params, AxisSearch::Any, history).0
                 } else {
-                    let out = wrist::run_streaming(input, &params);
+                    let out = wrist::run_streaming_with_history(input, &params, history);
                     AngleSeries {
                         samples: out.iter().map(|w| w.angle).collect(),
                         quality: out.iter().map(|w| w.quality).collect(),

@@ -8,8 +8,11 @@ use crate::input::read_recording;
 use anyhow::{Context, Result};
 use flate2::read::MultiGzDecoder;
 use jointlab_fusion::evaluate::{score, score_either_sign, Scores, TruthSample};
+use jointlab_fusion::wrist::{self, UnitEvidence, WristParams};
 use jointlab_fusion::{AngleSample, Calibration, Method, Roles, TwoSensorInput};
 use jointlab_protocol::recording::Recording;
+use jointlab_protocol::SensorId;
+use jointlab_sim::imu::ImuUnit;
 use jointlab_sim::{Scenario, Simulator};
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -57,6 +60,9 @@ struct Trial {
     min_plateau_s: f64,
     /// The thesis method's table calibration for these sensors, when known.
     table_offset_deg: Option<f64>,
+    /// The simulated units' error terms (the same for every scenario of a
+    /// seed and preset, as real sensors are from trial to trial).
+    units: Option<Vec<(SensorId, ImuUnit)>>,
 }
 
 /// The thesis's E_table for the simulated units of `seed`: the mean flexion
@@ -79,7 +85,9 @@ pub fn run(args: &Args) -> Result<()> {
     for &(name, min_plateau_s) in SCENARIOS {
         let scenario =
             Scenario::by_name(name).context("a scenario the benchmark names is missing")?;
-        let out = Simulator::new(scenario, args.seed).run_to_end();
+        let simulator = Simulator::new(scenario, args.seed);
+        let units = simulator.units();
+        let out = simulator.run_to_end();
         let truth = truth_of(&out);
         trials.push(Trial {
             name: name.to_owned(),
@@ -87,16 +95,28 @@ pub fn run(args: &Args) -> Result<()> {
             truth,
             min_plateau_s,
             table_offset_deg: Some(table_offset_deg),
+            units: Some(units),
         });
     }
     trials.extend(real_trials(&args.real)?);
 
+    let inputs = trials
+        .iter()
+        .map(|t| {
+            let roles = Roles::resolve(&t.recording, None, None)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", t.name))?;
+            Ok(TwoSensorInput::from_recording(&t.recording, roles))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let evidence: Vec<[UnitEvidence; 2]> = inputs
+        .iter()
+        .map(|i| wrist::unit_evidence(i, &WristParams::default()))
+        .collect();
+
     println!("| scenario | method | RMSE | max | offset | RMSE offset-free | plateau mean | plateau max | plateaus |");
     println!("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
-    for trial in &trials {
-        let roles = Roles::resolve(&trial.recording, None, None)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", trial.name))?;
-        let input = TwoSensorInput::from_recording(&trial.recording, roles);
+    for (k, (trial, input)) in trials.iter().zip(&inputs).enumerate() {
+        let input = input.clone();
         // The thesis method as published: with its table calibration. Best: none.
         let runs = [
             (
@@ -130,6 +150,19 @@ pub fn run(args: &Args) -> Result<()> {
                 }
             }
         }
+        let history = history_of(&trials, &evidence, k);
+        if history[0].trials > 0 {
+            for method in [Method::Best, Method::BestStreaming] {
+                let series = method.run_with_history(&input, &Calibration::default(), &history);
+                let s = score(&series.samples, &trial.truth, trial.min_plateau_s);
+                let label = format!(
+                    "{} (units' history: {} other trials)",
+                    method.name(),
+                    history[0].trials
+                );
+                print_row(&trial.name, &label, &s);
+            }
+        }
         if let Some(python) = &args.peers {
             for peer in peers::run(python, &args.peers_script, &input)? {
                 let mut label = format!("peer {}", peer.name);
@@ -144,6 +177,24 @@ pub fn run(args: &Args) -> Result<()> {
         }
     }
     session_drift(args.seed)
+}
+
+/// What the other trials of the same units show of their errors: trial
+/// `k`'s units' history, leave-one-out (as a unit's earlier trials would
+/// be in use; none for a trial whose units no other trial shares).
+fn history_of(trials: &[Trial], evidence: &[[UnitEvidence; 2]], k: usize) -> [UnitEvidence; 2] {
+    let mut history: [UnitEvidence; 2] = Default::default();
+    let Some(units) = &trials[k].units else {
+        return history;
+    };
+    for (j, (other, their)) in trials.iter().zip(evidence).enumerate() {
+        if j != k && other.units.as_ref() == Some(units) {
+            for (h, e) in history.iter_mut().zip(their) {
+                h.merge(e);
+            }
+        }
+    }
+    history
 }
 
 /// A simulation's truth, as the scoring takes it.
@@ -240,6 +291,7 @@ fn real_trials(dir: &Path) -> Result<Vec<Trial>> {
             truth,
             min_plateau_s: 0.0,
             table_offset_deg: None,
+            units: None,
         });
     }
     Ok(trials)

@@ -11,6 +11,7 @@
 //! | --- | --- |
 //! | [`params`] | the settings, all in seconds, degrees or g |
 //! | [`declip`] | rebuilding a gyroscope's clipped peaks |
+//! | [`selfcal`] | each unit's accelerometer and gyroscope errors, fitted from the trial's own motion |
 //! | [`sensor`] | one sensor's orientation and flags |
 //! | [`heading`] | the relative heading from the 2-DoF constraint |
 //! | [`mounting`] | how each sensor sits on its segment (nominal: as the contract mounts them) |
@@ -28,12 +29,17 @@ pub mod mounting;
 pub mod offline;
 pub mod params;
 pub mod refit;
+pub mod selfcal;
 pub mod sensor;
 pub mod stream;
 
 pub use mounting::Mounting;
-pub use offline::{run, run_streaming, run_with_axes, AxisSearch};
+pub use offline::{
+    run, run_streaming, run_streaming_with_history, run_with_axes, run_with_history, unit_evidence,
+    AxisSearch,
+};
 pub use params::WristParams;
+pub use selfcal::UnitEvidence;
 pub use stream::{WristSample, WristStream};
 
 use jointlab_protocol::Scale;

@@ -17,6 +17,7 @@
 use super::axes::{self, AxisEstimate, AxisParams, AxisSample};
 use super::combine::{Combiner, ForearmAt};
 use super::mounting::Mounting;
+use super::selfcal::{SelfCalibration, UnitEvidence};
 use super::sensor::{SensorEstimate, SensorTracker};
 use super::stream::{WristSample, WristStream};
 use super::WristParams;
@@ -45,11 +46,27 @@ enum Direction {
 
 /// The streaming form over the whole trial, in arrival order.
 pub fn run_streaming(input: &TwoSensorInput, params: &WristParams) -> Vec<WristSample> {
+    run_streaming_with_history(input, params, &Default::default())
+}
+
+/// The streaming form, each sensor corrected from the start by what
+/// earlier trials of the same unit showed of its errors ([hand, forearm],
+/// [`unit_evidence`]; empty evidence corrects nothing). It fits nothing
+/// itself: a fit from the poses seen so far needs 15 to 30 s before it
+/// corrects more than it tilts, and on a trial of a few minutes that
+/// start decides the error.
+pub fn run_streaming_with_history(
+    input: &TwoSensorInput,
+    params: &WristParams,
+    history: &[UnitEvidence; 2],
+) -> Vec<WristSample> {
     let (hand, forearm) = (&input.hand, &input.forearm);
     if hand.is_empty() || forearm.is_empty() {
         return Vec::new();
     }
-    let mut stream = WristStream::new(*params, super::gyro_clip_dps(&input.scale));
+    let calibrations = [&history[0], &history[1]].map(|h| h.calibration());
+    let mut stream = WristStream::new(*params, super::gyro_clip_dps(&input.scale))
+        .with_calibrations(calibrations);
     let times: Vec<f64> = input.hand_time_s().collect();
     let mut out = Vec::with_capacity(hand.len());
     for (is_hand, k) in merged_order(hand, forearm) {
@@ -75,19 +92,42 @@ pub fn run_with_axes(
     params: &WristParams,
     search: AxisSearch,
 ) -> (AngleSeries, Option<AxisEstimate>) {
+    run_with_history(input, params, search, &Default::default())
+}
+
+/// The offline form, each sensor corrected by what this trial and earlier
+/// trials of the same unit ([hand, forearm], [`unit_evidence`]) show of
+/// its errors.
+pub fn run_with_history(
+    input: &TwoSensorInput,
+    params: &WristParams,
+    search: AxisSearch,
+    history: &[UnitEvidence; 2],
+) -> (AngleSeries, Option<AxisEstimate>) {
     if input.hand.is_empty() || input.forearm.is_empty() {
         return (AngleSeries::default(), None);
     }
-    let end_biases = end_biases(input, params);
+    let calibrations = if params.self_calibrate {
+        let mut evidence = unit_evidence(input, params);
+        for (own, earlier) in evidence.iter_mut().zip(history) {
+            own.merge(earlier);
+        }
+        evidence.map(|e| e.calibration())
+    } else {
+        [SelfCalibration::default(); 2]
+    };
+    let end_biases = end_biases(input, params, &calibrations);
     let backward = sensor_pass(
         input,
         params,
+        &calibrations,
         Direction::Backward,
         Some(end_biases.map(|b| -b)),
     );
     let forward = sensor_pass(
         input,
         params,
+        &calibrations,
         Direction::Forward,
         Some(backward.biases.map(|b| -b)),
     );
@@ -173,19 +213,33 @@ impl SensorPass {
     }
 }
 
+/// What the trial shows of each unit's errors, [hand, forearm]
+/// ([`super::selfcal`]), each gyroscope's bias first taken as the
+/// estimator finds it at the trial's end.
+pub fn unit_evidence(input: &TwoSensorInput, params: &WristParams) -> [UnitEvidence; 2] {
+    let clip_dps = super::gyro_clip_dps(&input.scale);
+    let guesses = end_biases(input, params, &[SelfCalibration::default(); 2]);
+    [(&input.hand, guesses[0]), (&input.forearm, guesses[1])]
+        .map(|(series, bias_rad_s)| UnitEvidence::of_series(series, clip_dps, bias_rad_s / DEG))
+}
+
 /// Each sensor's estimator over its series in the given direction, from
 /// the given [hand, forearm] biases when known. Backwards, time runs from
 /// the end: times negated, rates negated, the same filter.
 fn sensor_pass(
     input: &TwoSensorInput,
     params: &WristParams,
+    calibrations: &[SelfCalibration; 2],
     direction: Direction,
     initial_biases: Option<[DVec3; 2]>,
 ) -> SensorPass {
     let clip_dps = super::gyro_clip_dps(&input.scale);
     let times: Vec<f64> = input.hand_time_s().collect();
-    let run = |series: &SensorSeries, initial: Option<DVec3>, times: Option<&[f64]>| {
-        let mut tracker = SensorTracker::new(*params, clip_dps);
+    let run = |series: &SensorSeries,
+               calibration: SelfCalibration,
+               initial: Option<DVec3>,
+               times: Option<&[f64]>| {
+        let mut tracker = SensorTracker::new(*params, clip_dps).with_calibration(calibration);
         if let Some(bias) = initial {
             tracker = tracker.with_initial_bias(bias);
         }
@@ -201,8 +255,18 @@ fn sensor_pass(
         tracker.flush(&mut |e| out.push(e));
         (out, tracker.bias_rad_s())
     };
-    let (hand, hand_bias) = run(&input.hand, initial_biases.map(|b| b[0]), Some(&times));
-    let (forearm, forearm_bias) = run(&input.forearm, initial_biases.map(|b| b[1]), None);
+    let (hand, hand_bias) = run(
+        &input.hand,
+        calibrations[0],
+        initial_biases.map(|b| b[0]),
+        Some(&times),
+    );
+    let (forearm, forearm_bias) = run(
+        &input.forearm,
+        calibrations[1],
+        initial_biases.map(|b| b[1]),
+        None,
+    );
     SensorPass {
         hand,
         forearm,
@@ -215,15 +279,23 @@ fn sensor_pass(
 const END_BIAS_SPAN_S: f64 = 120.0;
 
 /// Each gyroscope's bias at the trial's end, rad/s.
-fn end_biases(input: &TwoSensorInput, params: &WristParams) -> [DVec3; 2] {
+fn end_biases(
+    input: &TwoSensorInput,
+    params: &WristParams,
+    calibrations: &[SelfCalibration; 2],
+) -> [DVec3; 2] {
     let clip_dps = super::gyro_clip_dps(&input.scale);
-    [&input.hand, &input.forearm].map(|series| {
+    [
+        (&input.hand, calibrations[0]),
+        (&input.forearm, calibrations[1]),
+    ]
+    .map(|(series, calibration)| {
         let end_ms = series.timestamp_ms.last().copied().unwrap_or(0);
         let span_ms = (END_BIAS_SPAN_S * 1000.0) as i64;
         let first = series
             .timestamp_ms
             .partition_point(|&t| t < end_ms - span_ms);
-        let mut tracker = SensorTracker::new(*params, clip_dps);
+        let mut tracker = SensorTracker::new(*params, clip_dps).with_calibration(calibration);
         for k in first..series.len() {
             tracker.push(series.stream_sample(k), 0.0, &mut |_| {});
         }
@@ -264,6 +336,7 @@ const AXIS_FIT_STRIDE_MS: f64 = 100.0;
 /// The search from every direction first fits on samples this far apart.
 const AXIS_SEARCH_STRIDE_MS: f64 = 250.0;
 /// A second solution within this of the best one's residual makes it ambiguous, deg.
+const DEG: f64 = core::f64::consts::PI / 180.0;
 const AMBIGUOUS_WITHIN_DEG: f64 = 0.3;
 
 /// Confident pairs, `stride_ms` apart, with the heading tracked under `mounting`.

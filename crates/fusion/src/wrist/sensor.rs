@@ -5,6 +5,7 @@
 //! sample's quality flags.
 
 use super::declip::{Declipper, Timed};
+use super::selfcal::SelfCalibration;
 use super::WristParams;
 use crate::input::{SensorSeries, StreamSample};
 use crate::vqf::{Vqf, STANDARD_GRAVITY_M_S2};
@@ -82,6 +83,9 @@ pub struct SensorTracker {
     latest: Option<SensorEstimate>,
     /// The gyroscope bias VQF starts from, rad/s, when known.
     initial_bias_rad_s: Option<DVec3>,
+    /// The unit's own errors, corrected in every sample (after the
+    /// clipped peaks are rebuilt, which works on the raw full scale).
+    calibration: SelfCalibration,
 }
 
 impl SensorTracker {
@@ -100,7 +104,14 @@ impl SensorTracker {
             ready: Vec::new(),
             latest: None,
             initial_bias_rad_s: None,
+            calibration: SelfCalibration::default(),
         }
+    }
+
+    /// Corrects every sample by `calibration` (the unit's self-calibration).
+    pub fn with_calibration(mut self, calibration: SelfCalibration) -> Self {
+        self.calibration = calibration;
+        self
     }
 
     /// Starts VQF from a known gyroscope bias (rad/s) instead of zero: the
@@ -215,8 +226,8 @@ impl SensorTracker {
             .last_trouble_ms
             .map_or(f64::INFINITY, |ms| (s.own_ms - ms) / 1000.0);
         let vqf = self.vqf.as_mut().expect("started");
-        let gyr = DVec3::from_array(s.gyro_dps) * DEG;
-        let acc_g = DVec3::from_array(s.accel_g);
+        let gyr = DVec3::from_array(self.calibration.gyro_dps(s.gyro_dps)) * DEG;
+        let acc_g = DVec3::from_array(self.calibration.accel_g(s.accel_g));
         let disturbed = (acc_g.length() - 1.0).abs() > p.disturbance_g;
         let rate_dps = (gyr - vqf.bias_estimate().0).length() / DEG;
         let quiet = !disturbed && rate_dps < p.fast_max_rate_dps;

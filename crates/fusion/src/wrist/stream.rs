@@ -8,6 +8,7 @@ use super::axes::AxisSample;
 use super::combine::{Combiner, ForearmAt};
 use super::mounting::Mounting;
 use super::refit::AxisRefit;
+use super::selfcal::SelfCalibration;
 use super::sensor::{SensorEstimate, SensorTracker};
 use super::WristParams;
 use crate::input::StreamSample;
@@ -66,6 +67,16 @@ impl WristStream {
             refit: None,
             scratch: Vec::new(),
         }
+    }
+
+    /// Corrects each sensor's samples by its unit's calibration, [hand,
+    /// forearm], fitted before (the offline form's fit of an earlier trial
+    /// of the same units: [`super::selfcal`]).
+    pub fn with_calibrations(mut self, calibrations: [SelfCalibration; 2]) -> Self {
+        let [hand, forearm] = calibrations;
+        self.hand = self.hand.with_calibration(hand);
+        self.forearm = self.forearm.with_calibration(forearm);
+        self
     }
 
     /// A hand sample; `time_s` is its output time.

@@ -1,0 +1,213 @@
+//! Each sensor's self-calibration: its accelerometer's offsets and scale
+//! errors, then its gyroscope's scale errors, fitted from the trial's own
+//! gentle motion, no calibration pose needed.
+//!
+//! A unit's fixed errors are what is left once a filter has done its best:
+//! an accelerometer 0.02 g off tilts a pose by 1.1 deg every time it comes
+//! back, and a gyroscope 2 % off reads a 180 deg sweep 3.6 deg short. They
+//! are fitted in that order, since the gyroscope's is judged against the
+//! accelerometer.
+//!
+//! | file | owns |
+//! | --- | --- |
+//! | [`blocks`] | the samples in 0.25 s blocks: gravity where the motion is gentle, the gyroscope's turn |
+//! | [`accel_fit`] | the accelerometer's offsets and symmetric scale, from the poses' magnitudes |
+//! | [`gyro_fit`] | the gyroscope's scale (and mean bias), from the turns between gentle blocks |
+//!
+//! Only the offline form fits ([`SelfCalibration::of_series`]): a causal
+//! fit needs 15 to 30 s of a trial's poses before it corrects more than it
+//! tilts, and on trials of a few minutes that start decides its error.
+//! The streaming form takes a calibration fitted before (the same unit's
+//! earlier trial) instead: [`super::WristStream::with_calibrations`].
+
+pub mod accel_fit;
+pub mod blocks;
+pub mod gyro_fit;
+
+use crate::input::SensorSeries;
+use accel_fit::{AccelFit, PoseCells};
+use alloc::vec::Vec;
+use blocks::{Block, Blocker};
+use glam::DVec3;
+use gyro_fit::{GyroFit, ScaleEvidence};
+
+/// A gyroscope scale error is applied once its posterior standard
+/// deviation is under this (else it stays at zero: a scale the motion
+/// barely showed would only add the fit's noise).
+const SCALE_SD_APPLIED: f64 = 0.004;
+
+/// A sensor's corrections.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SelfCalibration {
+    pub accel: AccelFit,
+    /// Each gyroscope axis reads `1 + gyro_scale` times the true rate.
+    pub gyro_scale: DVec3,
+}
+
+impl SelfCalibration {
+    /// The corrected accelerometer reading, g.
+    pub fn accel_g(&self, accel_g: [f64; 3]) -> [f64; 3] {
+        self.accel.apply(DVec3::from_array(accel_g)).to_array()
+    }
+
+    /// The corrected rate, deg/s.
+    pub fn gyro_dps(&self, gyro_dps: [f64; 3]) -> [f64; 3] {
+        (DVec3::from_array(gyro_dps) / (DVec3::ONE + self.gyro_scale)).to_array()
+    }
+
+    /// Fits a whole series alone ([`UnitEvidence::of_series`]).
+    pub fn of_series(series: &SensorSeries, clip_dps: f64, bias_guess_dps: DVec3) -> Self {
+        UnitEvidence::of_series(series, clip_dps, bias_guess_dps).calibration()
+    }
+}
+
+/// What a unit's trials have shown of its errors: the poses its
+/// accelerometer read (each 5 deg cell once) and the normal equations of
+/// its gyroscope's scale. Evidence from several trials of one unit adds
+/// up ([`UnitEvidence::merge`]): each trial shows the poses its motion
+/// visited, and a fit from one trial's poses is only right near them
+/// (the simulated units' steppers trial fits the offsets along its
+/// motion's plane and leaves the third near zero, so a fit from one rig
+/// can make another rig's trial worse; pooled over all, the fit is right
+/// everywhere).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct UnitEvidence {
+    poses: PoseCells,
+    gyro_scale: ScaleEvidence,
+    /// How many trials it pools.
+    pub trials: usize,
+}
+
+impl UnitEvidence {
+    /// A whole series' evidence (`clip_dps`: the gyroscope's full scale),
+    /// its gyroscope's bias first taken as `bias_guess_dps` (an
+    /// estimator's, within a degree per second or so: a bias left in turns
+    /// each block's carried direction past the consistency check,
+    /// [`blocks`]). The blocks are integrated twice: the second time with
+    /// the first fit's mean bias taken off too, so the scale is fitted from
+    /// small turns' errors.
+    pub fn of_series(series: &SensorSeries, clip_dps: f64, bias_guess_dps: DVec3) -> Self {
+        let first = Self::of_blocks(&blocks_of(series, clip_dps, bias_guess_dps));
+        let bias_dps = bias_guess_dps + first.bias_dps;
+        Self::of_blocks(&blocks_of(series, clip_dps, bias_dps)).evidence
+    }
+
+    /// The poses of the gentle blocks, then the gyroscope's windows between
+    /// them against the directions the poses' fit corrects; and the mean
+    /// bias beyond the one the blocks were integrated with.
+    fn of_blocks(blocks: &[Block]) -> BlocksEvidence {
+        let gentle = || blocks.iter().filter(|b| b.gentle);
+        let mut poses = PoseCells::default();
+        for b in gentle() {
+            poses.add(b.accel_g, b.direction_sd_rad);
+        }
+        let accel = AccelFit::of_poses(&poses.poses());
+        let mut gyro = GyroFit::default();
+        for b in gentle() {
+            gyro.add(*b, accel.apply(b.accel_g).normalize_or_zero());
+        }
+        BlocksEvidence {
+            evidence: Self {
+                poses,
+                gyro_scale: gyro.scale_evidence(),
+                trials: 1,
+            },
+            bias_dps: gyro.estimate().bias_dps,
+        }
+    }
+
+    /// Adds another trial's evidence of the same unit.
+    pub fn merge(&mut self, other: &Self) {
+        self.poses.merge(&other.poses);
+        self.gyro_scale.merge(&other.gyro_scale);
+        self.trials += other.trials;
+    }
+
+    /// The corrections all the evidence supports: the accelerometer's fit,
+    /// and the scale errors seen well enough (zero on the others).
+    pub fn calibration(&self) -> SelfCalibration {
+        let (scale, scale_sd) = self.gyro_scale.estimate();
+        let seen = scale_sd.cmplt(DVec3::splat(SCALE_SD_APPLIED));
+        SelfCalibration {
+            accel: AccelFit::of_poses(&self.poses.poses()),
+            gyro_scale: DVec3::select(seen, scale, DVec3::ZERO),
+        }
+    }
+}
+
+/// A set of blocks' evidence, and the bias they still carry.
+struct BlocksEvidence {
+    evidence: UnitEvidence,
+    /// deg/s.
+    bias_dps: DVec3,
+}
+
+/// The blocks of a series integrated with `bias_dps` taken off.
+fn blocks_of(series: &SensorSeries, clip_dps: f64, bias_dps: DVec3) -> Vec<Block> {
+    let mut blocker = Blocker::new(clip_dps);
+    blocker.set_bias_dps(bias_dps);
+    (0..series.len())
+        .filter_map(|k| {
+            blocker.push(
+                series.timestamp_ms[k] as f64 / 1000.0,
+                series.accel_g[k],
+                series.gyro_dps[k],
+            )
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DQuat;
+
+    const DEG: f64 = core::f64::consts::PI / 180.0;
+
+    /// A sensor turning slowly about each of its axes in turn (100 Hz,
+    /// `seconds` long), read by a unit whose rates are `(1 + scale) true +
+    /// bias_dps` and whose accelerometer is `(I + s) true + offset`.
+    fn series(scale: DVec3, bias_dps: DVec3, accel: AccelFit, seconds: f64) -> SensorSeries {
+        let mut s = SensorSeries::default();
+        // Tilted, so that a turn about any of its axes moves gravity.
+        let mut q = DQuat::from_axis_angle(DVec3::new(1.0, 1.0, 0.0).normalize(), 50.0 * DEG);
+        let n = (seconds * 100.0) as usize;
+        for k in 0..n {
+            let t = k as f64 / 100.0;
+            let axis = match (t / 7.0) as usize % 3 {
+                0 => DVec3::X,
+                1 => DVec3::Y,
+                _ => DVec3::Z,
+            };
+            // 40 deg/s one way, then the other, each 3.5 s.
+            let rate = axis * 40.0 * libm::sin(t / 7.0 * 2.0 * core::f64::consts::PI).signum();
+            q = (q * DQuat::from_scaled_axis(rate * DEG * 0.01)).normalize();
+            let up = q.inverse() * DVec3::Z;
+            let measured = (glam::DMat3::IDENTITY + accel.scale) * up + accel.offset_g;
+            s.timestamp_ms.push(k as i64 * 10);
+            s.aligned_ms.push(k as f64 * 10.0);
+            s.accel_g.push(measured.to_array());
+            s.gyro_dps
+                .push((rate * (DVec3::ONE + scale) + bias_dps).to_array());
+        }
+        s
+    }
+
+    #[test]
+    fn finds_a_known_gyroscope_scale_and_bias() {
+        let scale = DVec3::new(0.02, -0.015, 0.01);
+        let bias = DVec3::new(2.0, -3.0, 5.0);
+        // As an estimator knows the bias: half a degree per second off.
+        let guess = bias + DVec3::new(0.5, -0.5, 0.3);
+        let fit = SelfCalibration::of_series(
+            &series(scale, bias, AccelFit::default(), 120.0),
+            250.0,
+            guess,
+        );
+        assert!(
+            (fit.gyro_scale - scale).abs().max_element() < 0.002,
+            "{:?}",
+            fit.gyro_scale
+        );
+    }
+}
