@@ -3,7 +3,9 @@
 #![cfg(target_arch = "wasm32")]
 
 use jointlab::store::{Store, SCHEMA_VERSION};
-use jointlab_study::{CalibrationKind, CalibrationRecord, Chunk, Patient, Trial, TrialStatus};
+use jointlab_study::{
+    CalibrationKind, CalibrationRecord, Chunk, Patient, Trial, TrialStatus, UnitRecord,
+};
 use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
@@ -147,6 +149,21 @@ async fn older_schemas_are_migrated_not_wiped() {
         v2.calibrations().await.unwrap()[0].offset_deg,
         Some(0.5),
         "one per key, the latest"
+    );
+    // Schema 4 added each sensor's unit history.
+    assert!(v2.units().await.unwrap().is_empty());
+    let mut unit = UnitRecord {
+        sensor: "11".into(),
+        evidence: Default::default(),
+        updated_epoch_ms: 1.0,
+    };
+    v2.save_unit(&unit).await.unwrap();
+    unit.updated_epoch_ms = 2.0;
+    v2.save_unit(&unit).await.unwrap();
+    assert_eq!(
+        v2.units().await.unwrap(),
+        vec![unit],
+        "one per sensor, the latest"
     );
     v2.close();
     // Opening again changes nothing (the record step is idempotent).

@@ -64,6 +64,14 @@ fn SensorCard(id: SensorId, controller: LiveController) -> impl IntoView {
                 <dd>{move || view_of().map(|v| format!("{:.1} s ago", v.since_last_ms / 1000.0)).unwrap_or_default()}</dd>
                 <dt>"Battery"</dt>
                 <dd>{move || view_of().and_then(|v| v.battery_percent).map_or("unknown".to_owned(), |b| format!("{b} %"))}</dd>
+                <dt>"Self-calibration"</dt>
+                <dd data-testid=format!("sensor-history-{id}")>{move || {
+                    match view_of().map_or(0, |v| v.calibrated_from_trials) {
+                        0 => "none yet (after its first trial)".to_owned(),
+                        1 => "from 1 earlier trial".to_owned(),
+                        n => format!("from {n} earlier trials"),
+                    }
+                }}</dd>
             </dl>
             <IntervalPlot id controller />
             <button type="button" class="small" on:click=make_hand>"Make this the hand"</button>

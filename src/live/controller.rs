@@ -5,9 +5,11 @@
 
 use super::demo::DemoSource;
 use super::serial::{self, SerialError};
-use super::session::{LiveSession, LiveSnapshot};
+use super::session::{LiveSession, LiveSnapshot, UnitHistory};
 use crate::study::RecordingController;
 use jointlab_fusion::Roles;
+use jointlab_protocol::SensorId;
+use jointlab_study::UnitRecord;
 use leptos::prelude::*;
 use std::cell::Cell;
 use std::rc::Rc;
@@ -43,6 +45,21 @@ pub struct LiveController {
     pub baud: RwSignal<u32>,
     /// Packets go here too, for the trial being recorded.
     recording: RecordingController,
+}
+
+/// The stored records as the session takes them (a record whose sensor
+/// is not a two-digit id is skipped).
+fn unit_history(records: &[UnitRecord]) -> Vec<UnitHistory> {
+    records
+        .iter()
+        .filter_map(|r| {
+            Some(UnitHistory {
+                id: SensorId::parse(r.sensor.as_bytes())?,
+                calibration: r.evidence.calibration(),
+                trials: r.evidence.trials,
+            })
+        })
+        .collect()
 }
 
 /// Host time in ms (the page's monotonic clock).
@@ -83,6 +100,14 @@ impl LiveController {
             }
         });
         controller.reconnect_granted();
+        // Each sensor's unit history, as it is loaded and as trials add to it.
+        let units = recording.study().units;
+        Effect::new(move |_| {
+            let history = units.with(|records| unit_history(records));
+            controller
+                .session
+                .update_value(|s| s.set_unit_history(history));
+        });
         controller
     }
 

@@ -7,6 +7,7 @@
 //! browser, so it is tested natively.
 
 use jointlab_fusion::input::StreamSample;
+use jointlab_fusion::wrist::selfcal::SelfCalibration;
 use jointlab_fusion::wrist::{self, WristParams, WristStream};
 use jointlab_fusion::{AngleSample, Quality, Roles};
 use jointlab_protocol::clock::ClockFitter;
@@ -76,6 +77,17 @@ pub struct SensorView {
     pub own_angle_deg: Option<f64>,
     /// Seconds per sample of its last packets (the thesis's figures 4.8 to 4.11).
     pub intervals_s: Vec<f64>,
+    /// How many of its earlier trials correct it ([`UnitHistory`]; 0: none).
+    pub calibrated_from_trials: usize,
+}
+
+/// A sensor's unit calibration from its earlier trials.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UnitHistory {
+    pub id: SensorId,
+    pub calibration: SelfCalibration,
+    /// How many trials it pools.
+    pub trials: usize,
 }
 
 /// Everything the live view draws, at one instant.
@@ -128,6 +140,7 @@ pub struct LiveSession {
     flexion: VecDeque<(f64, f64)>,
     own_angles: [VecDeque<(f64, f64)>; 2],
     ignored_packets: u64,
+    units: Vec<UnitHistory>,
 }
 
 impl Default for LiveSession {
@@ -150,6 +163,7 @@ impl LiveSession {
             flexion: VecDeque::new(),
             own_angles: [VecDeque::new(), VecDeque::new()],
             ignored_packets: 0,
+            units: Vec::new(),
         }
     }
 
@@ -158,6 +172,25 @@ impl LiveSession {
     pub fn set_roles(&mut self, roles: Option<Roles>) {
         self.manual_roles = roles;
         self.restart_pair();
+    }
+
+    /// What the sensors' earlier trials showed of their units: the pair's
+    /// stream corrects each sensor by its own from the first sample. A
+    /// change for the pair in use starts its stream again.
+    pub fn set_unit_history(&mut self, units: Vec<UnitHistory>) {
+        let pair = |units: &[UnitHistory]| {
+            self.active_roles
+                .map(|r| [r.hand, r.forearm].map(|id| units.iter().find(|u| u.id == id).copied()))
+        };
+        let changed = pair(&self.units) != pair(&units);
+        self.units = units;
+        if changed {
+            self.restart_pair();
+        }
+    }
+
+    fn unit(&self, id: SensorId) -> Option<&UnitHistory> {
+        self.units.iter().find(|u| u.id == id)
     }
 
     /// Feeds bytes that arrived at `host_ms`.
@@ -188,8 +221,10 @@ impl LiveSession {
     /// Forgets the stream (a new connection): sensors, angles and counts.
     pub fn reset(&mut self) {
         let roles = self.manual_roles;
+        let units = core::mem::take(&mut self.units);
         *self = Self::new();
         self.manual_roles = roles;
+        self.units = units;
     }
 
     fn on_packet(&mut self, packet: Packet, host_ms: f64) {
@@ -288,7 +323,13 @@ impl LiveSession {
             }),
             _ => None,
         });
-        self.stream = new_stream(&self.scale);
+        let calibrations = self
+            .active_roles
+            .map_or([SelfCalibration::default(); 2], |r| {
+                [r.hand, r.forearm]
+                    .map(|id| self.unit(id).map(|u| u.calibration).unwrap_or_default())
+            });
+        self.stream = new_stream(&self.scale).with_calibrations(calibrations);
         self.latest = None;
         self.latest_quality = None;
         self.flexion.clear();
@@ -303,6 +344,7 @@ impl LiveSession {
     pub fn snapshot(&mut self, now_ms: f64) -> LiveSnapshot {
         let roles = self.active_roles;
         let stream = &self.stream;
+        let units = &self.units;
         let sensors = self
             .tracks
             .iter_mut()
@@ -339,6 +381,10 @@ impl LiveSession {
                     flash: t.flash,
                     own_angle_deg,
                     intervals_s: t.intervals_s.iter().copied().collect(),
+                    calibrated_from_trials: units
+                        .iter()
+                        .find(|u| u.id == t.id)
+                        .map_or(0, |u| u.trials),
                 }
             })
             .collect();
@@ -456,6 +502,45 @@ mod tests {
         assert!(snap.sensors.iter().all(|s| s.state == LinkState::Stale));
         let snap = session.snapshot(last_host + 5000.0);
         assert!(snap.sensors.iter().all(|s| s.state == LinkState::Offline));
+    }
+
+    /// The latest flexion of fixed-angle-60's first 15 s through a session
+    /// holding `units`.
+    fn latest_flexion_with(units: Vec<UnitHistory>) -> (f64, LiveSnapshot) {
+        let scenario = Scenario::by_name("fixed-angle-60").unwrap();
+        let mut sim = Simulator::new(scenario, 1);
+        let mut session = LiveSession::new();
+        session.set_unit_history(units);
+        let mut last_host = 0.0;
+        sim.run_until(15.0, |line| {
+            session.feed(&line.bytes, line.host_ms);
+            last_host = line.host_ms;
+        });
+        let snap = session.snapshot(last_host);
+        (snap.latest.expect("angles flow").flexion_deg, snap)
+    }
+
+    #[test]
+    fn the_pair_is_corrected_by_its_units_history_from_the_first_sample() {
+        let (plain, _) = latest_flexion_with(Vec::new());
+        // The hand's accelerometer said to read 0.05 g too much along x.
+        let mut tilted = SelfCalibration::default();
+        tilted.accel.offset_g = glam::DVec3::new(0.05, 0.0, 0.0);
+        let history = |id| UnitHistory {
+            id,
+            calibration: tilted,
+            trials: 3,
+        };
+        let (corrected, snap) = latest_flexion_with(vec![history(id(11))]);
+        assert!(
+            (corrected - plain).abs() > 1.0,
+            "{corrected} against {plain}"
+        );
+        assert_eq!(snap.sensor(id(11)).unwrap().calibrated_from_trials, 3);
+        assert_eq!(snap.sensor(id(12)).unwrap().calibrated_from_trials, 0);
+        // A sensor outside the pair changes nothing.
+        let (other, _) = latest_flexion_with(vec![history(id(31))]);
+        assert_eq!(other, plain);
     }
 
     #[test]

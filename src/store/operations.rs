@@ -2,12 +2,14 @@
 //! trial's counts are written together, an import stores a whole trial or
 //! nothing, a delete takes the trial's chunks with it.
 
-use super::schema::{self, CALIBRATIONS, CHUNKS, PATIENTS, STUDIES, TRIALS, TRIALS_BY_PATIENT};
+use super::schema::{
+    self, CALIBRATIONS, CHUNKS, PATIENTS, STUDIES, TRIALS, TRIALS_BY_PATIENT, UNITS,
+};
 use indexed_db_futures::database::Database;
 use indexed_db_futures::prelude::*;
 use indexed_db_futures::transaction::TransactionMode;
 use indexed_db_futures::KeyRange;
-use jointlab_study::{CalibrationRecord, Chunk, Patient, Study, Trial};
+use jointlab_study::{CalibrationRecord, Chunk, Patient, Study, Trial, UnitRecord};
 use std::fmt;
 
 /// A storage failure, in words (the browser's own message included).
@@ -345,6 +347,29 @@ impl Store {
             .with_mode(TransactionMode::Readwrite)
             .build()?;
         tx.object_store(CALIBRATIONS)?.put(record).serde()?.await?;
+        tx.commit().await?;
+        Ok(())
+    }
+
+    /// What every sensor's trials have shown of its unit.
+    pub async fn units(&self) -> Result<Vec<UnitRecord>> {
+        let tx = self.db.transaction(UNITS).build()?;
+        let store = tx.object_store(UNITS)?;
+        Ok(store
+            .get_all()
+            .serde()?
+            .await?
+            .collect::<std::result::Result<_, _>>()?)
+    }
+
+    /// Stores a sensor's record, replacing the one before.
+    pub async fn save_unit(&self, record: &UnitRecord) -> Result<()> {
+        let tx = self
+            .db
+            .transaction(UNITS)
+            .with_mode(TransactionMode::Readwrite)
+            .build()?;
+        tx.object_store(UNITS)?.put(record).serde()?.await?;
         tx.commit().await?;
         Ok(())
     }

@@ -13,7 +13,7 @@ use indexed_db_futures::KeyPath;
 /// The database every tab of the app opens.
 pub const DB_NAME: &str = "jointlab";
 /// The newest schema.
-pub const SCHEMA_VERSION: u32 = 3;
+pub const SCHEMA_VERSION: u32 = 4;
 
 pub const PATIENTS: &str = "patients";
 pub const TRIALS: &str = "trials";
@@ -22,6 +22,9 @@ pub const CHUNKS: &str = "chunks";
 pub const STUDIES: &str = "studies";
 /// Added in version 3: guided calibrations by key (`six-face:11`, `table:11-12`).
 pub const CALIBRATIONS: &str = "calibrations";
+/// Added in version 4: what each sensor's trials showed of its unit's
+/// errors, by sensor id (`11`).
+pub const UNITS: &str = "units";
 /// Trials by patient.
 pub const TRIALS_BY_PATIENT: &str = "by_patient";
 
@@ -57,6 +60,11 @@ pub fn upgrade(
     if old_version < 3 && new_version >= 3 {
         db.create_object_store(CALIBRATIONS)
             .with_key_path(KeyPath::One("key"))
+            .build()?;
+    }
+    if old_version < 4 && new_version >= 4 {
+        db.create_object_store(UNITS)
+            .with_key_path(KeyPath::One("sensor"))
             .build()?;
     }
     Ok(())

@@ -7,10 +7,13 @@ use super::{epoch_ms, StudyState};
 use crate::live::controller::now_ms;
 use crate::store::Store;
 use jointlab_fusion::Roles;
+use jointlab_protocol::recording::Recording;
 use jointlab_protocol::recording::Row;
 use jointlab_protocol::Packet;
 use jointlab_study::recorder::{PendingChunk, TrialRecorder};
-use jointlab_study::{assemble, process, CalibrationRecord, Chunk, MarkerKind, Trial, TrialStatus};
+use jointlab_study::{
+    assemble, process, units, CalibrationRecord, Chunk, MarkerKind, Trial, TrialStatus,
+};
 use leptos::prelude::*;
 
 /// Where the recording stands.
@@ -92,6 +95,11 @@ impl RecordingController {
             countdown_s: RwSignal::new(0.0),
             recording_elsewhere: RwSignal::new(None),
         }
+    }
+
+    /// The study it records into.
+    pub fn study(&self) -> StudyState {
+        self.study
     }
 
     /// Starts watching for trials recorded in other tabs (Web Locks).
@@ -358,6 +366,7 @@ impl RecordingController {
             if let Ok(chunks) = store.chunks(id).await {
                 if let Ok(recording) = assemble::recording(&trial, &chunks) {
                     trial.rom = process::range_of_motion(&trial, &recording);
+                    self.add_to_unit_history(&store, &trial, &recording).await;
                 }
             }
         }
@@ -372,6 +381,29 @@ impl RecordingController {
             )));
         }
         self.study.reload_trials().await;
+    }
+
+    /// Adds what the finished trial shows of its two units to their stored
+    /// histories (the live view corrects the sensors by them from then on).
+    /// A trial without a pair adds nothing; a store failure is shown.
+    async fn add_to_unit_history(&self, store: &Store, trial: &Trial, recording: &Recording) {
+        let Ok(found) = units::evidence_of(trial, recording) else {
+            return;
+        };
+        let result = async {
+            let records = units::with_trial(&store.units().await?, found, epoch_ms());
+            for record in &records {
+                store.save_unit(record).await?;
+            }
+            store.units().await
+        }
+        .await;
+        match result {
+            Ok(all) => self.study.units.set(all),
+            Err(e) => self.message.set(Some(format!(
+                "The sensors' calibration history was not saved: {e}"
+            ))),
+        }
     }
 
     /// A marker at this instant.

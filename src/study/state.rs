@@ -5,7 +5,7 @@
 
 use super::{epoch_ms, liveness};
 use crate::store::{self, StorageEstimate, Store, StoreError};
-use jointlab_study::{CalibrationRecord, Patient, Study, Trial, TrialStatus};
+use jointlab_study::{CalibrationRecord, Patient, Study, Trial, TrialStatus, UnitRecord};
 use leptos::prelude::*;
 
 /// A trial still marked `recording` whose tab has not written for this
@@ -30,6 +30,8 @@ pub struct StudyState {
     pub compare: RwSignal<Vec<u32>>,
     /// The stored guided calibrations.
     pub calibrations: RwSignal<Vec<CalibrationRecord>>,
+    /// What each sensor's finished trials showed of its unit.
+    pub units: RwSignal<Vec<UnitRecord>>,
     /// Whether names and dates are shown on screen (never by default).
     pub show_identifying: RwSignal<bool>,
 }
@@ -47,6 +49,7 @@ impl StudyState {
             storage: RwSignal::new(None),
             show_identifying: RwSignal::new(false),
             calibrations: RwSignal::new(Vec::new()),
+            units: RwSignal::new(Vec::new()),
             open_trial: RwSignal::new(None),
             compare: RwSignal::new(Vec::new()),
         };
@@ -119,6 +122,7 @@ impl StudyState {
         let result: Result<(), StoreError> = async {
             self.studies.set(store.studies().await?);
             self.calibrations.set(store.calibrations().await?);
+            self.units.set(store.units().await?);
             let mut patients = store.patients().await?;
             patients.sort_by_key(|p| p.code.to_lowercase());
             self.patients.set(patients);

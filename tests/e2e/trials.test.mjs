@@ -43,12 +43,17 @@ test('record 10 s of demo, reload, and the trial is there with the same sample c
   await page.getByTestId('nav-live').click();
   await page.getByTestId('demo').click();
   await page.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 10000 });
+  assert.match(await page.getByTestId('sensor-history-11').textContent(), /none yet/, 'a fresh store knows nothing of the units');
   await page.getByTestId('record-type').selectOption({ label: 'Shaking task' });
   await recordFor(page, 10000);
   await page.getByTestId('mark-repetition').click();
   await page.keyboard.press('m');
   await page.getByTestId('stop').click();
   await page.getByTestId('record-message').filter({ hasText: 'saved' }).waitFor({ timeout: 10000 });
+  // The finished trial adds to both units' histories; the live view uses them at once.
+  for (const id of ['11', '12']) {
+    await page.getByTestId(`sensor-history-${id}`).filter({ hasText: 'from 1 earlier trial' }).waitFor({ timeout: 10000 });
+  }
   await openTrials(page, 'CP-RELOAD');
   const row = page.locator('[data-testid^="trial-"][data-status="complete"]').first();
   await row.waitFor();
@@ -60,6 +65,11 @@ test('record 10 s of demo, reload, and the trial is there with the same sample c
   await screenshot(page, 'trials-list');
 
   await page.reload();
+  // The histories are stored: after a reload the demo's sensors are corrected by them.
+  await page.getByTestId('nav-live').click();
+  await page.getByTestId('demo').click();
+  await page.getByTestId('sensor-history-12').filter({ hasText: 'from 1 earlier trial' }).waitFor({ timeout: 10000 });
+  await page.getByTestId('demo').click(); // stops it
   await openTrials(page, 'CP-RELOAD');
   const again = page.locator('[data-testid^="trial-"][data-status="complete"]').first();
   await again.waitFor();

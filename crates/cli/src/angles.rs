@@ -1,5 +1,6 @@
-//! `jointlab angles RECORDING.csv [--method thesis|best] [--hand ID] [--forearm ID] [-o OUT.csv]`
+//! `jointlab angles RECORDING.csv [--method thesis|best] [--hand ID] [--forearm ID] [-o OUT.csv] [--history DIR]`
 
+use crate::history::units_history;
 use crate::input::read_recording;
 use anyhow::{Context, Result};
 use jointlab_fusion::{AngleSeries, Method, Roles};
@@ -23,6 +24,12 @@ pub struct Args {
     /// Output CSV (standard output when absent).
     #[arg(short = 'o', long = "out")]
     out: Option<PathBuf>,
+    /// Earlier recordings of the same sensors (a folder, searched
+    /// recursively): the best methods correct each sensor by what all of
+    /// them show of its unit's errors (matched by sensor id; the recording
+    /// itself left out).
+    #[arg(long, value_name = "DIR")]
+    history: Option<PathBuf>,
 }
 
 pub fn parse_method(name: &str) -> Result<Method, String> {
@@ -44,7 +51,11 @@ pub fn run(args: &Args) -> Result<()> {
     // Calibrations recorded in the file's metadata apply (contracts' keys in the README).
     let (input, calibration) = jointlab_study::process::calibrated_input(&recording, roles)
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.recording.display()))?;
-    let series = args.method.run_calibrated(&input, &calibration);
+    let history = match &args.history {
+        Some(dir) => units_history(dir, [roles.hand, roles.forearm], &args.recording)?,
+        None => Default::default(),
+    };
+    let series = args.method.run_with_history(&input, &calibration, &history);
     match &args.out {
         Some(path) => {
             let file = std::fs::File::create(path)

@@ -7,7 +7,7 @@ use flate2::read::MultiGzDecoder;
 use jointlab_protocol::recording::{self, ReadError, Recording};
 use std::fs::File;
 use std::io::{BufRead, BufReader};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 const GZIP_MAGIC: [u8; 2] = [0x1f, 0x8b];
 
@@ -41,4 +41,33 @@ pub fn read_recording(path: &Path) -> Result<Recording> {
         }
     }
     Ok(recording)
+}
+
+/// The recordings under `dir` (`.csv`, `.csv.gz`, searched recursively;
+/// the simulator's `*.truth.csv` skipped), sorted (so the output order is stable).
+pub fn recordings_under(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut found = Vec::new();
+    let mut pending = vec![dir.to_path_buf()];
+    while let Some(folder) = pending.pop() {
+        let entries = std::fs::read_dir(&folder)
+            .with_context(|| format!("{}: cannot list", folder.display()))?;
+        for entry in entries {
+            let path = entry
+                .with_context(|| format!("{}: cannot list", folder.display()))?
+                .path();
+            let name = path
+                .file_name()
+                .and_then(|n| n.to_str())
+                .unwrap_or_default();
+            if path.is_dir() {
+                pending.push(path);
+            } else if (name.ends_with(".csv") || name.ends_with(".csv.gz"))
+                && !name.contains(".truth.csv")
+            {
+                found.push(path);
+            }
+        }
+    }
+    found.sort();
+    Ok(found)
 }

@@ -5,6 +5,7 @@
 mod angles;
 mod bench;
 mod calibrate;
+mod history;
 mod input;
 mod inspect;
 mod simulate;

@@ -4,7 +4,7 @@
 //! flags and the method. A file that cannot be read gets a row with its error.
 
 use crate::angles::parse_method;
-use crate::input::read_recording;
+use crate::input::{read_recording, recordings_under};
 use anyhow::{Context, Result};
 use jointlab_fusion::{Method, Roles};
 use jointlab_study::analysis::report::{ReportParams, TrialReport};
@@ -54,34 +54,6 @@ const COLUMNS: [&str; 19] = [
     "error",
     "seconds",
 ];
-
-/// The recordings under `dir`, sorted (so the output order is stable).
-fn recordings(dir: &Path) -> Result<Vec<PathBuf>> {
-    let mut found = Vec::new();
-    let mut pending = vec![dir.to_path_buf()];
-    while let Some(folder) = pending.pop() {
-        let entries = std::fs::read_dir(&folder)
-            .with_context(|| format!("{}: cannot list", folder.display()))?;
-        for entry in entries {
-            let path = entry
-                .with_context(|| format!("{}: cannot list", folder.display()))?
-                .path();
-            let name = path
-                .file_name()
-                .and_then(|n| n.to_str())
-                .unwrap_or_default();
-            if path.is_dir() {
-                pending.push(path);
-            } else if (name.ends_with(".csv") || name.ends_with(".csv.gz"))
-                && !name.contains(".truth.csv")
-            {
-                found.push(path);
-            }
-        }
-    }
-    found.sort();
-    Ok(found)
-}
 
 /// One file's row.
 fn summarise(path: &Path, root: &Path, method: Method, params: &ReportParams) -> Vec<String> {
@@ -146,7 +118,7 @@ fn summarise(path: &Path, root: &Path, method: Method, params: &ReportParams) ->
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let files = recordings(&args.dir)?;
+    let files = recordings_under(&args.dir)?;
     let params = ReportParams {
         flexion_threshold_deg: args.flexion_threshold,
         extension_threshold_deg: args.extension_threshold,

@@ -118,3 +118,64 @@ fn roles_can_be_swapped_and_bad_input_fails_with_a_clear_line() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("two sensors are needed, found only 11"));
 }
+
+/// Offset-free RMSE, deg, of an `angles` output against the simulator's
+/// truth file (the output's samples at the truth's nearest earlier time).
+fn offset_free_rmse(angles_csv: &str, truth_path: &std::path::Path) -> f64 {
+    let truth = rows(&std::fs::read_to_string(truth_path).unwrap());
+    let out = rows(angles_csv);
+    let errors: Vec<f64> = out
+        .iter()
+        .map(|r| {
+            let k = truth.partition_point(|t| t[0] <= r[0]).saturating_sub(1);
+            r[1] - truth[k][1]
+        })
+        .collect();
+    let mean = errors.iter().sum::<f64>() / errors.len() as f64;
+    (errors.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / errors.len() as f64).sqrt()
+}
+
+#[test]
+fn a_history_of_the_same_sensors_corrects_the_live_form_from_its_first_sample() {
+    let dir = temp_dir("history");
+    let trial = simulate("steppers-synchronized", &dir);
+    for earlier in ["butterfly-slow", "precise", "fixed-angle-60"] {
+        simulate(earlier, &dir);
+    }
+    std::fs::write(dir.join("broken.csv"), "not a recording\n").unwrap();
+    let path = trial.to_str().unwrap();
+    let cold = jointlab(&["angles", path, "--method", "best-streaming"]);
+    let warm = jointlab(&[
+        "angles",
+        path,
+        "--method",
+        "best-streaming",
+        "--history",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(warm.status.success());
+    let err = String::from_utf8_lossy(&warm.stderr).into_owned();
+    // The trial itself is left out, and so is the file that is no recording.
+    assert!(
+        err.contains("history: sensor 11 from 3 recording(s)"),
+        "{err}"
+    );
+    assert!(
+        err.contains("history: sensor 12 from 3 recording(s)"),
+        "{err}"
+    );
+    assert!(err.contains("broken.csv"), "{err}");
+    let truth = dir.join("steppers-synchronized.truth.csv");
+    let rmse = |out: &std::process::Output| {
+        offset_free_rmse(&String::from_utf8_lossy(&out.stdout), &truth)
+    };
+    let (cold, warm) = (rmse(&cold), rmse(&warm));
+    assert!(
+        warm < 0.6 * cold,
+        "with the history {warm:.2} deg, without {cold:.2}"
+    );
+
+    let missing = jointlab(&["angles", path, "--history", "no-such-folder"]);
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("no-such-folder"));
+}

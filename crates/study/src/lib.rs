@@ -12,6 +12,7 @@
 //! | [`assemble`] | a stored trial back into a [`Recording`](jointlab_protocol::recording::Recording) |
 //! | [`process`] | a trial through a fusion method: its angles and range of motion |
 //! | [`rom`] | the range-of-motion summary of an angle series |
+//! | [`units`] | each sensor's unit history: what its finished trials showed of its errors |
 //! | [`import`] | validating a Recording CSV from disk into a trial and its chunks |
 //! | [`export`] | the Recording, processed and summary CSVs, the XLSX workbook and the zip bundle |
 #![forbid(unsafe_code)]
@@ -24,8 +25,9 @@ pub mod model;
 pub mod process;
 pub mod recorder;
 pub mod rom;
+pub mod units;
 
 pub use model::{
     CalibrationKind, CalibrationRecord, Chunk, Gap, Marker, MarkerKind, Patient, Side, Study,
-    Trial, TrialStatus, TrialType,
+    Trial, TrialStatus, TrialType, UnitRecord,
 };

@@ -593,3 +593,15 @@ mod tests {
         assert_eq!(patient.code, "CP-03");
     }
 }
+
+/// What a sensor's recorded trials have shown of its unit's errors (its
+/// accelerometer's offsets and scale, its gyroscope's scale), pooled: the
+/// live view corrects the sensor by it from the first sample, and each
+/// finished trial adds to it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct UnitRecord {
+    /// The sensor, two digits (the key).
+    pub sensor: String,
+    pub evidence: jointlab_fusion::wrist::UnitEvidence,
+    pub updated_epoch_ms: f64,
+}

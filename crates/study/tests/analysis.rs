@@ -70,10 +70,22 @@ fn repetitions_and_range_match_the_truth() {
             "{name}: repetitions found"
         );
         for (found, truth) in report.repetitions.iter().zip(&truth_reps) {
-            // Plateaus make the peak's instant loose; the swing must contain it.
+            // On a plateau the peak's instant is anywhere along it: the
+            // found peak must be where the truth is at its peak.
+            let truth_there = c
+                .truth
+                .samples
+                .iter()
+                .min_by(|a, b| {
+                    (a.time_s - found.peak_s)
+                        .abs()
+                        .total_cmp(&(b.time_s - found.peak_s).abs())
+                })
+                .unwrap()
+                .flexion_deg;
             assert!(
-                (found.start_s..=found.end_s).contains(&truth.peak_s),
-                "{name}: {found:?} vs {truth:?}"
+                (truth_there - truth.peak_deg).abs() < 1.0,
+                "{name}: {found:?} vs {truth:?}: the truth reads {truth_there:.2} there"
             );
             assert!(
                 (found.peak_deg - truth.peak_deg).abs() < 5.0,

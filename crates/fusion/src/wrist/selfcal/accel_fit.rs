@@ -179,14 +179,42 @@ pub struct Pose {
 
 /// Gentle blocks' readings gathered by direction.
 #[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PoseCells {
+    /// Stored as a list of `(cell, sums)`: a map's keys must be strings in
+    /// most formats.
+    #[cfg_attr(feature = "serde", serde(with = "cells_as_list"))]
     cells: BTreeMap<(i32, i32), Cell>,
+}
+
+#[cfg(feature = "serde")]
+mod cells_as_list {
+    use super::Cell;
+    use alloc::collections::BTreeMap;
+    use alloc::vec::Vec;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(
+        cells: &BTreeMap<(i32, i32), Cell>,
+        serializer: S,
+    ) -> Result<S::Ok, S::Error> {
+        cells.iter().collect::<Vec<_>>().serialize(serializer)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<BTreeMap<(i32, i32), Cell>, D::Error> {
+        Ok(Vec::<((i32, i32), Cell)>::deserialize(deserializer)?
+            .into_iter()
+            .collect())
+    }
 }
 
 /// A cell's blocks: their readings weighted by how well each gives
 /// gravity, and the best of them (a pose counts once: its weight is its
 /// best block's, however many it has).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Cell {
     weighted_sum_g: DVec3,
     weights: f64,

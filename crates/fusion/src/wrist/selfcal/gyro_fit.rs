@@ -165,49 +165,56 @@ impl GyroFit {
         };
         let cross = self.normal.fixed_view::<3, 3>(0, 3).into_owned();
         let through_bias = cross * bias_c.inverse();
-        ScaleEvidence {
-            information: self.normal.fixed_view::<3, 3>(0, 0) - through_bias * cross.transpose(),
-            rhs: self.rhs.fixed_rows::<3>(0) - through_bias * self.rhs.fixed_rows::<3>(3),
-            windows: self.windows,
-        }
+        ScaleEvidence::new(
+            self.normal.fixed_view::<3, 3>(0, 0) - through_bias * cross.transpose(),
+            self.rhs.fixed_rows::<3>(0) - through_bias * self.rhs.fixed_rows::<3>(3),
+            self.windows,
+        )
     }
 }
 
-/// Normal equations over a gyroscope's three scale errors (information,
-/// rad^-2, and its right-hand side), summed over trials.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Normal equations over a gyroscope's three scale errors (information
+/// and its right-hand side, in the windows' squared radians), summed over
+/// trials; plain arrays, so that they are stored as they are.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ScaleEvidence {
-    information: Matrix3<f64>,
-    rhs: Vector3<f64>,
+    /// Row-major.
+    information: [[f64; 3]; 3],
+    rhs: [f64; 3],
     /// How many windows it sums.
     pub windows: usize,
 }
 
-impl Default for ScaleEvidence {
-    fn default() -> Self {
+impl ScaleEvidence {
+    fn new(information: Matrix3<f64>, rhs: Vector3<f64>, windows: usize) -> Self {
         Self {
-            information: Matrix3::zeros(),
-            rhs: Vector3::zeros(),
-            windows: 0,
+            information: core::array::from_fn(|i| core::array::from_fn(|j| information[(i, j)])),
+            rhs: core::array::from_fn(|i| rhs[i]),
+            windows,
         }
     }
-}
 
-impl ScaleEvidence {
+    fn information(&self) -> Matrix3<f64> {
+        Matrix3::from_fn(|i, j| self.information[i][j])
+    }
+
     /// Adds another trial's.
     pub fn merge(&mut self, other: &Self) {
-        self.information += other.information;
-        self.rhs += other.rhs;
-        self.windows += other.windows;
+        *self = Self::new(
+            self.information() + other.information(),
+            Vector3::from(self.rhs) + Vector3::from(other.rhs),
+            self.windows + other.windows,
+        );
     }
 
     /// The maximum a posteriori scale errors and their standard deviations.
     pub fn estimate(&self) -> (DVec3, DVec3) {
         let prior = Matrix3::identity() / (PRIOR_SCALE_SD * PRIOR_SCALE_SD);
-        let Some(c) = (self.information + prior).cholesky() else {
+        let Some(c) = (self.information() + prior).cholesky() else {
             return (DVec3::ZERO, DVec3::splat(PRIOR_SCALE_SD));
         };
-        let x = c.solve(&self.rhs);
+        let x = c.solve(&Vector3::from(self.rhs));
         let covariance = c.inverse();
         let sd = |i: usize| libm::sqrt(covariance[(i, i)]);
         (

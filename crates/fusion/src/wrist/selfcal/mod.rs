@@ -71,6 +71,7 @@ impl SelfCalibration {
 /// can make another rig's trial worse; pooled over all, the fit is right
 /// everywhere).
 #[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct UnitEvidence {
     poses: PoseCells,
     gyro_scale: ScaleEvidence,
@@ -164,21 +165,24 @@ mod tests {
 
     const DEG: f64 = core::f64::consts::PI / 180.0;
 
-    /// A sensor turning slowly about each of its axes in turn (100 Hz,
-    /// `seconds` long), read by a unit whose rates are `(1 + scale) true +
-    /// bias_dps` and whose accelerometer is `(I + s) true + offset`.
-    fn series(scale: DVec3, bias_dps: DVec3, accel: AccelFit, seconds: f64) -> SensorSeries {
+    /// A sensor turning slowly about each of `axes` in turn, 7 s each
+    /// (100 Hz, `seconds` long), from the pose `start` (sensor to world),
+    /// read by a unit whose rates are `(1 + scale) true + bias_dps` and
+    /// whose accelerometer is `(I + s) true + offset`.
+    fn series_about(
+        axes: &[DVec3],
+        start: DQuat,
+        scale: DVec3,
+        bias_dps: DVec3,
+        accel: AccelFit,
+        seconds: f64,
+    ) -> SensorSeries {
         let mut s = SensorSeries::default();
-        // Tilted, so that a turn about any of its axes moves gravity.
-        let mut q = DQuat::from_axis_angle(DVec3::new(1.0, 1.0, 0.0).normalize(), 50.0 * DEG);
+        let mut q = start;
         let n = (seconds * 100.0) as usize;
         for k in 0..n {
             let t = k as f64 / 100.0;
-            let axis = match (t / 7.0) as usize % 3 {
-                0 => DVec3::X,
-                1 => DVec3::Y,
-                _ => DVec3::Z,
-            };
+            let axis = axes[(t / 7.0) as usize % axes.len()];
             // 40 deg/s one way, then the other, each 3.5 s.
             let rate = axis * 40.0 * libm::sin(t / 7.0 * 2.0 * core::f64::consts::PI).signum();
             q = (q * DQuat::from_scaled_axis(rate * DEG * 0.01)).normalize();
@@ -191,6 +195,127 @@ mod tests {
                 .push((rate * (DVec3::ONE + scale) + bias_dps).to_array());
         }
         s
+    }
+
+    /// The same about each of its axes, tilted so that a turn about any
+    /// of them moves gravity.
+    fn series(scale: DVec3, bias_dps: DVec3, accel: AccelFit, seconds: f64) -> SensorSeries {
+        let tilted = DQuat::from_axis_angle(DVec3::new(1.0, 1.0, 0.0).normalize(), 50.0 * DEG);
+        series_about(
+            &[DVec3::X, DVec3::Y, DVec3::Z],
+            tilted,
+            scale,
+            bias_dps,
+            accel,
+            seconds,
+        )
+    }
+
+    /// A unit's accelerometer errors: offsets and a symmetric scale.
+    fn accel_errors() -> AccelFit {
+        AccelFit {
+            offset_g: DVec3::new(0.02, -0.015, 0.025),
+            scale: glam::DMat3::from_cols(
+                DVec3::new(0.015, 0.004, -0.003),
+                DVec3::new(0.004, -0.01, 0.002),
+                DVec3::new(-0.003, 0.002, 0.02),
+            ),
+            poses: 0,
+        }
+    }
+
+    /// The largest angle, deg, between gravity as `fit` corrects the unit's
+    /// readings and as it is, over the poses a turn about `axis` from
+    /// upright visits.
+    fn worst_tilt_deg(fit: &SelfCalibration, errors: &AccelFit, axis: DVec3) -> f64 {
+        (0..72)
+            .map(|k| {
+                let up = DQuat::from_axis_angle(axis, k as f64 * 5.0 * DEG).inverse() * DVec3::Z;
+                let measured = (glam::DMat3::IDENTITY + errors.scale) * up + errors.offset_g;
+                DVec3::from_array(fit.accel_g(measured.to_array()))
+                    .angle_between(up)
+                    .to_degrees()
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn trials_of_one_unit_pool_into_a_fit_right_at_every_pose_they_visited() {
+        let errors = accel_errors();
+        let trial = |axis: DVec3| {
+            let s = series_about(
+                &[axis],
+                DQuat::IDENTITY,
+                DVec3::ZERO,
+                DVec3::ZERO,
+                errors,
+                90.0,
+            );
+            UnitEvidence::of_series(&s, 250.0, DVec3::ZERO)
+        };
+        let (about_x, about_y) = (trial(DVec3::X), trial(DVec3::Y));
+        let mut pooled = about_x.clone();
+        pooled.merge(&about_y);
+        assert_eq!(pooled.trials, 2);
+        let (x_alone, both) = (about_x.calibration(), pooled.calibration());
+        // A turn about x alone leaves the x offset unseen (it changes the
+        // magnitudes there only at second order): tilted off its plane.
+        let (own, other) = (
+            worst_tilt_deg(&x_alone, &errors, DVec3::X),
+            worst_tilt_deg(&x_alone, &errors, DVec3::Y),
+        );
+        let pooled_at = |axis| worst_tilt_deg(&both, &errors, axis);
+        assert!(
+            pooled_at(DVec3::X) < own,
+            "{} against {own}",
+            pooled_at(DVec3::X)
+        );
+        assert!(
+            pooled_at(DVec3::Y) < 0.6 * other,
+            "{} against {other}",
+            pooled_at(DVec3::Y)
+        );
+    }
+
+    #[test]
+    fn gyroscope_evidence_pools_across_trials_whose_biases_differ() {
+        let scale = DVec3::new(0.02, -0.015, 0.01);
+        let trial = |bias: DVec3| {
+            let s = series(scale, bias, AccelFit::default(), 60.0);
+            UnitEvidence::of_series(&s, 250.0, bias + DVec3::splat(0.4))
+        };
+        let first = trial(DVec3::new(2.0, -3.0, 5.0));
+        let mut pooled = first.clone();
+        pooled.merge(&trial(DVec3::new(-4.0, 1.0, -2.0)));
+        let (alone, alone_sd) = first.gyro_scale.estimate();
+        let (both, both_sd) = pooled.gyro_scale.estimate();
+        // Two trials' information: the standard deviation shrinks by about
+        // the square root of two, and the estimate keeps to the truth.
+        let shrunk = both_sd / alone_sd;
+        assert!(
+            shrunk.max_element() < 0.8,
+            "{both_sd:?} against {alone_sd:?}"
+        );
+        assert!(
+            (both - scale).abs().max_element() < 0.002,
+            "{both:?} (alone {alone:?})"
+        );
+    }
+
+    #[test]
+    fn turns_about_every_axis_find_the_accelerometer_errors() {
+        let errors = accel_errors();
+        let s = series(DVec3::ZERO, DVec3::ZERO, errors, 120.0);
+        let fit = SelfCalibration::of_series(&s, 250.0, DVec3::ZERO);
+        for axis in [DVec3::X, DVec3::Y] {
+            let tilt = worst_tilt_deg(&fit, &errors, axis);
+            assert!(tilt < 0.15, "{tilt} deg about {axis}");
+        }
+        assert!(
+            (fit.accel.offset_g - errors.offset_g).length() < 0.002,
+            "{:?}",
+            fit.accel
+        );
     }
 
     #[test]
