@@ -5,6 +5,7 @@ use crate::input::read_recording;
 use anyhow::{Context, Result};
 use jointlab_fusion::{AngleSeries, Method, Roles};
 use jointlab_protocol::SensorId;
+use jointlab_study::process::sensor_key;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 
@@ -51,10 +52,17 @@ pub fn run(args: &Args) -> Result<()> {
     // Calibrations recorded in the file's metadata apply (contracts' keys in the README).
     let (input, calibration) = jointlab_study::process::calibrated_input(&recording, roles)
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.recording.display()))?;
-    let history = match &args.history {
+    let mut history = match &args.history {
         Some(dir) => units_history(dir, [roles.hand, roles.forearm], &args.recording)?,
         None => Default::default(),
     };
+    // A sensor the file's six-face calibration corrects is corrected by
+    // that, not by its history (which is of raw readings).
+    for (id, h) in [roles.hand, roles.forearm].iter().zip(&mut history) {
+        if recording.metadata.get(&sensor_key(*id)).is_some() {
+            *h = Default::default();
+        }
+    }
     let series = args.method.run_with_history(&input, &calibration, &history);
     match &args.out {
         Some(path) => {

@@ -152,9 +152,13 @@ pub fn run(args: &Args) -> Result<()> {
         }
         let history = history_of(&trials, &evidence, k);
         if history[0].trials > 0 {
-            for method in [Method::Best, Method::BestStreaming] {
+            for method in [Method::Best, Method::BestStreaming, Method::BestAnyMounting] {
                 let series = method.run_with_history(&input, &Calibration::default(), &history);
-                let s = score(&series.samples, &trial.truth, trial.min_plateau_s);
+                let s = if method == Method::BestAnyMounting {
+                    score_either_sign(&series.samples, &trial.truth, trial.min_plateau_s)
+                } else {
+                    score(&series.samples, &trial.truth, trial.min_plateau_s)
+                };
                 let label = format!(
                     "{} (units' history: {} other trials)",
                     method.name(),

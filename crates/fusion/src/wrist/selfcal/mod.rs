@@ -72,6 +72,8 @@ impl SelfCalibration {
 /// everywhere).
 #[derive(Clone, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+// A field added later reads as empty from a record stored before it.
+#[cfg_attr(feature = "serde", serde(default))]
 pub struct UnitEvidence {
     poses: PoseCells,
     gyro_scale: ScaleEvidence,
