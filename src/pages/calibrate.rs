@@ -310,6 +310,56 @@ pub fn CalibratePage() -> impl IntoView {
                 }).collect_view()}
             </ul>
             <p class="muted">"Every trial recorded afterwards carries the calibrations of its sensors and pair in its metadata, and is processed with them."</p>
+            <UnitHistories />
         </section>
+    }
+}
+
+/// Each sensor's self-calibration history (what its finished trials showed
+/// of its unit), with a way to forget it: a unit replaced or repaired under
+/// the same id must not be corrected by the old one's errors.
+#[component]
+fn UnitHistories() -> impl IntoView {
+    let study = expect_context::<StudyState>();
+    let forget = move |sensor: String| {
+        let Some(store) = study.store() else { return };
+        leptos::task::spawn_local(async move {
+            let result = async {
+                store.delete_unit(&sensor).await?;
+                store.units().await
+            }
+            .await;
+            match result {
+                Ok(units) => {
+                    study.units.set(units);
+                    study.message.set(Some(format!(
+                        "Sensor {sensor}'s self-calibration history is forgotten."
+                    )));
+                }
+                Err(e) => study.message.set(Some(e.to_string())),
+            }
+        });
+    };
+    view! {
+        <h3>"Self-calibration histories"</h3>
+        <ul data-testid="unit-history-list">
+            {move || study.units.get().into_iter().map(|r| {
+                let sensor = r.sensor.clone();
+                let trials = r.evidence.trials;
+                view! {
+                    <li>
+                        {format!(
+                            "Sensor {}: from {trials} trial{} (last {})",
+                            r.sensor,
+                            if trials == 1 { "" } else { "s" },
+                            local_time(r.updated_epoch_ms)
+                        )}
+                        " "
+                        <button type="button" class="small" data-testid=format!("unit-forget-{}", r.sensor) on:click=move |_| forget(sensor.clone())>"Forget"</button>
+                    </li>
+                }
+            }).collect_view()}
+        </ul>
+        <p class="muted">"Each finished trial adds what it shows of its sensors' accelerometer and gyroscope errors; the live view corrects them by it. Forget a sensor's history when its unit is replaced."</p>
     }
 }

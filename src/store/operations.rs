@@ -373,4 +373,16 @@ impl Store {
         tx.commit().await?;
         Ok(())
     }
+
+    /// Forgets a sensor's history (a unit replaced under the same id).
+    pub async fn delete_unit(&self, sensor: &str) -> Result<()> {
+        let tx = self
+            .db
+            .transaction(UNITS)
+            .with_mode(TransactionMode::Readwrite)
+            .build()?;
+        tx.object_store(UNITS)?.delete(sensor).primitive()?.await?;
+        tx.commit().await?;
+        Ok(())
+    }
 }

@@ -237,6 +237,8 @@ test(`eight sensors at 100 Hz for ${STRESS_S} s: no line dropped`, { timeout: (S
   // window of five): over 5 minutes this machine's slow spells alone have
   // produced single tasks near 0.9 s.
   assert.ok(figures.longest_task_ms < 2000, `no freeze: ${figures.longest_task_ms} ms`);
+  const longestLoad = Math.max(0, ...figures.load_long_tasks_ms);
+  assert.ok(longestLoad < 2000, `no freeze while the page loads: ${longestLoad} ms`);
   await page.close();
 });
 

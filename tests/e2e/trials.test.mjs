@@ -88,6 +88,18 @@ test('record 10 s of demo, reload, and the trial is there with the same sample c
   await page.getByTestId('export-identifying').check();
   const named = await download(page, again.getByTestId('export-csv'));
   assert.match(named.text, /^# patient_name=Ada Example$/m, 'names only on opt-in');
+
+  // A sensor's history can be forgotten (its unit replaced): the other's stays.
+  await page.getByTestId('nav-calibrate').click();
+  const histories = page.getByTestId('unit-history-list');
+  await histories.filter({ hasText: 'Sensor 11: from 1 trial' }).waitFor();
+  await page.getByTestId('unit-forget-11').click();
+  await page.getByTestId('unit-forget-11').waitFor({ state: 'detached' });
+  await page.getByTestId('nav-live').click();
+  await page.getByTestId('demo').click();
+  await page.getByTestId('sensor-history-11').filter({ hasText: 'none yet' }).waitFor({ timeout: 10000 });
+  assert.match(await page.getByTestId('sensor-history-12').textContent(), /from 1 earlier trial/);
+  await page.getByTestId('demo').click();
   await page.close();
 });
 

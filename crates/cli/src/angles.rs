@@ -1,11 +1,10 @@
 //! `jointlab angles RECORDING.csv [--method thesis|best] [--hand ID] [--forearm ID] [-o OUT.csv] [--history DIR]`
 
-use crate::history::units_history;
+use crate::history::{leave_calibrated_sensors, units_history};
 use crate::input::read_recording;
 use anyhow::{Context, Result};
 use jointlab_fusion::{AngleSeries, Method, Roles};
 use jointlab_protocol::SensorId;
-use jointlab_study::process::sensor_key;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 
@@ -56,13 +55,7 @@ pub fn run(args: &Args) -> Result<()> {
         Some(dir) => units_history(dir, [roles.hand, roles.forearm], &args.recording)?,
         None => Default::default(),
     };
-    // A sensor the file's six-face calibration corrects is corrected by
-    // that, not by its history (which is of raw readings).
-    for (id, h) in [roles.hand, roles.forearm].iter().zip(&mut history) {
-        if recording.metadata.get(&sensor_key(*id)).is_some() {
-            *h = Default::default();
-        }
-    }
+    leave_calibrated_sensors(&mut history, &recording, roles);
     let series = args.method.run_with_history(&input, &calibration, &history);
     match &args.out {
         Some(path) => {

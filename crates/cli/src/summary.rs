@@ -1,9 +1,10 @@
-//! `jointlab summary DIR [-o OUT.csv] [--method NAME] [--jobs N]`: every
+//! `jointlab summary DIR [-o OUT.csv] [--method NAME] [--jobs N] [--history]`: every
 //! recording under a folder, on all cores, into one summary CSV: per trial
 //! the range of motion, the repetitions, time beyond thresholds, the quality
 //! flags and the method. A file that cannot be read gets a row with its error.
 
 use crate::angles::parse_method;
+use crate::history::{evidence_of_files, leave_calibrated_sensors, pooled, FoundEvidence};
 use crate::input::{read_recording, recordings_under};
 use anyhow::{Context, Result};
 use jointlab_fusion::{Method, Roles};
@@ -31,6 +32,10 @@ pub struct Args {
     /// Time beyond this extension is reported, deg.
     #[arg(long, default_value_t = 30.0)]
     extension_threshold: f64,
+    /// Correct each recording's sensors by what the folder's other
+    /// recordings show of them (their units' history, matched by sensor id).
+    #[arg(long)]
+    history: bool,
 }
 
 const COLUMNS: [&str; 19] = [
@@ -55,8 +60,14 @@ const COLUMNS: [&str; 19] = [
     "seconds",
 ];
 
-/// One file's row.
-fn summarise(path: &Path, root: &Path, method: Method, params: &ReportParams) -> Vec<String> {
+/// One file's row; `history`: every file's evidence, this one's at `k`.
+fn summarise(
+    path: &Path,
+    root: &Path,
+    method: Method,
+    params: &ReportParams,
+    history: Option<(&FoundEvidence, usize)>,
+) -> Vec<String> {
     let started = Instant::now();
     let name = path
         .strip_prefix(root)
@@ -71,7 +82,11 @@ fn summarise(path: &Path, root: &Path, method: Method, params: &ReportParams) ->
         let roles = Roles::resolve(&recording, None, None).map_err(|e| anyhow::anyhow!("{e}"))?;
         let (input, calibration) = jointlab_study::process::calibrated_input(&recording, roles)
             .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-        let series = method.run_calibrated(&input, &calibration);
+        let mut units = history.map_or_else(Default::default, |(found, k)| {
+            pooled(found, [roles.hand, roles.forearm], Some(k))
+        });
+        leave_calibrated_sensors(&mut units, &recording, roles);
+        let series = method.run_with_history(&input, &calibration, &units);
         let report = TrialReport::new(None, &input, &series, method, params);
         let stats = jointlab_protocol::summary::sensor_stats(&recording);
         let (packets, lost) = stats
@@ -130,9 +145,14 @@ pub fn run(args: &Args) -> Result<()> {
         .context("cannot start the worker threads")?;
     let started = Instant::now();
     let rows: Vec<Vec<String>> = pool.install(|| {
+        let found = args.history.then(|| evidence_of_files(&files));
         files
             .par_iter()
-            .map(|path| summarise(path, &args.dir, args.method, &params))
+            .enumerate()
+            .map(|(k, path)| {
+                let history = found.as_ref().map(|f| (f, k));
+                summarise(path, &args.dir, args.method, &params, history)
+            })
             .collect()
     });
     let elapsed = started.elapsed().as_secs_f64();

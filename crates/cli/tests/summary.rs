@@ -71,3 +71,62 @@ fn one_row_per_recording_with_repetitions_and_errors() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `summary --history`: each recording corrected by what the folder's
+/// other recordings show of the same sensors.
+#[test]
+fn with_the_folder_as_the_sensors_history_the_rigs_read_closer_to_their_truth() {
+    let dir = common::temp_dir("summary-history");
+    for scenario in [
+        "butterfly-slow",
+        "steppers-synchronized",
+        "precise",
+        "fixed-angle-60",
+        "pan-tilt-250ms",
+    ] {
+        common::simulate(scenario, &dir);
+    }
+    let summary = |extra: &[&str]| {
+        let mut args = vec!["summary", dir.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let text = common::jointlab_ok(&args);
+        let mut reader = csv::Reader::from_reader(text.as_bytes());
+        let headers = reader.headers().unwrap().clone();
+        let col = |name: &str| headers.iter().position(|h| h == name).unwrap();
+        let (file, max, range) = (col("file"), col("max_flexion_deg"), col("range_deg"));
+        reader
+            .records()
+            .map(Result::unwrap)
+            .map(|r| {
+                (
+                    r[file].to_owned(),
+                    (
+                        r[max].parse::<f64>().unwrap(),
+                        r[range].parse::<f64>().unwrap(),
+                    ),
+                )
+            })
+            .collect::<std::collections::HashMap<_, _>>()
+    };
+    let (cold, warm) = (summary(&[]), summary(&["--history"]));
+    // The butterfly's steps reach 240 deg of relative angle; a gyroscope
+    // scale error reads them short.
+    let max =
+        |rows: &std::collections::HashMap<String, (f64, f64)>| rows["butterfly-slow.rec.csv"].0;
+    assert!(
+        (max(&warm) - 240.0).abs() < (max(&cold) - 240.0).abs(),
+        "{} against {}",
+        max(&warm),
+        max(&cold)
+    );
+    // The steppers turning together hold the relative angle at zero.
+    let range = |rows: &std::collections::HashMap<String, (f64, f64)>| {
+        rows["steppers-synchronized.rec.csv"].1
+    };
+    assert!(
+        range(&warm) < range(&cold),
+        "{} against {}",
+        range(&warm),
+        range(&cold)
+    );
+}

@@ -70,8 +70,8 @@ impl WristStream {
     }
 
     /// Corrects each sensor's samples by its unit's calibration, [hand,
-    /// forearm], fitted before (the offline form's fit of an earlier trial
-    /// of the same units: [`super::selfcal`]).
+    /// forearm], from the unit's history (its earlier trials' evidence:
+    /// [`super::selfcal::UnitEvidence::calibration`]).
     pub fn with_calibrations(mut self, calibrations: [SelfCalibration; 2]) -> Self {
         let [hand, forearm] = calibrations;
         self.hand = self.hand.with_calibration(hand);

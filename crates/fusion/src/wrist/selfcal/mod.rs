@@ -13,12 +13,14 @@
 //! | [`blocks`] | the samples in 0.25 s blocks: gravity where the motion is gentle, the gyroscope's turn |
 //! | [`accel_fit`] | the accelerometer's offsets and symmetric scale, from the poses' magnitudes |
 //! | [`gyro_fit`] | the gyroscope's scale (and mean bias), from the turns between gentle blocks |
+//! | this file | [`UnitEvidence`], what a trial shows, pooled across a unit's trials; [`SelfCalibration`], the corrections it supports |
 //!
-//! Only the offline form fits ([`SelfCalibration::of_series`]): a causal
-//! fit needs 15 to 30 s of a trial's poses before it corrects more than it
-//! tilts, and on trials of a few minutes that start decides its error.
-//! The streaming form takes a calibration fitted before (the same unit's
-//! earlier trial) instead: [`super::WristStream::with_calibrations`].
+//! Only the offline form fits from the trial itself
+//! ([`super::unit_evidence`]): a causal fit needs 15 to 30 s of a trial's
+//! poses before it corrects more than it tilts, and on trials of a few
+//! minutes that start decides its error. The streaming form starts from
+//! the unit's history instead, the evidence of its earlier trials
+//! ([`super::WristStream::with_calibrations`]).
 
 pub mod accel_fit;
 pub mod blocks;
