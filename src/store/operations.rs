@@ -126,13 +126,7 @@ impl Store {
     }
 
     pub async fn studies(&self) -> Result<Vec<Study>> {
-        let tx = self.db.transaction(STUDIES).build()?;
-        let store = tx.object_store(STUDIES)?;
-        Ok(store
-            .get_all()
-            .serde()?
-            .await?
-            .collect::<std::result::Result<_, _>>()?)
+        self.all(STUDIES).await
     }
 
     /// Saves a study (validated first); returns its id.
@@ -142,13 +136,7 @@ impl Store {
     }
 
     pub async fn patients(&self) -> Result<Vec<Patient>> {
-        let tx = self.db.transaction(PATIENTS).build()?;
-        let store = tx.object_store(PATIENTS)?;
-        Ok(store
-            .get_all()
-            .serde()?
-            .await?
-            .collect::<std::result::Result<_, _>>()?)
+        self.all(PATIENTS).await
     }
 
     /// Saves a patient after checking it against the others; returns its id.
@@ -330,48 +318,22 @@ impl Store {
 
     /// Every stored calibration.
     pub async fn calibrations(&self) -> Result<Vec<CalibrationRecord>> {
-        let tx = self.db.transaction(CALIBRATIONS).build()?;
-        let store = tx.object_store(CALIBRATIONS)?;
-        Ok(store
-            .get_all()
-            .serde()?
-            .await?
-            .collect::<std::result::Result<_, _>>()?)
+        self.all(CALIBRATIONS).await
     }
 
     /// Stores a calibration, replacing the one with the same key.
     pub async fn save_calibration(&self, record: &CalibrationRecord) -> Result<()> {
-        let tx = self
-            .db
-            .transaction(CALIBRATIONS)
-            .with_mode(TransactionMode::Readwrite)
-            .build()?;
-        tx.object_store(CALIBRATIONS)?.put(record).serde()?.await?;
-        tx.commit().await?;
-        Ok(())
+        self.replace(CALIBRATIONS, record).await
     }
 
     /// What every sensor's trials have shown of its unit.
     pub async fn units(&self) -> Result<Vec<UnitRecord>> {
-        let tx = self.db.transaction(UNITS).build()?;
-        let store = tx.object_store(UNITS)?;
-        Ok(store
-            .get_all()
-            .serde()?
-            .await?
-            .collect::<std::result::Result<_, _>>()?)
+        self.all(UNITS).await
     }
 
     /// Stores a sensor's record, replacing the one before.
     pub async fn save_unit(&self, record: &UnitRecord) -> Result<()> {
-        let tx = self
-            .db
-            .transaction(UNITS)
-            .with_mode(TransactionMode::Readwrite)
-            .build()?;
-        tx.object_store(UNITS)?.put(record).serde()?.await?;
-        tx.commit().await?;
-        Ok(())
+        self.replace(UNITS, record).await
     }
 
     /// Forgets a sensor's history (a unit replaced under the same id).
@@ -382,6 +344,30 @@ impl Store {
             .with_mode(TransactionMode::Readwrite)
             .build()?;
         tx.object_store(UNITS)?.delete(sensor).primitive()?.await?;
+        tx.commit().await?;
+        Ok(())
+    }
+
+    /// Every record of the store `name`.
+    async fn all<T: serde::de::DeserializeOwned>(&self, name: &str) -> Result<Vec<T>> {
+        let tx = self.db.transaction(name).build()?;
+        let store = tx.object_store(name)?;
+        Ok(store
+            .get_all()
+            .serde()?
+            .await?
+            .collect::<std::result::Result<_, _>>()?)
+    }
+
+    /// Stores a record of the store `name` under its own key (the store's
+    /// key path), replacing the one with the same key.
+    async fn replace<T: serde::Serialize>(&self, name: &str, record: &T) -> Result<()> {
+        let tx = self
+            .db
+            .transaction(name)
+            .with_mode(TransactionMode::Readwrite)
+            .build()?;
+        tx.object_store(name)?.put(record).serde()?.await?;
         tx.commit().await?;
         Ok(())
     }
