@@ -180,7 +180,7 @@ pub fn run(args: &Args) -> Result<()> {
             }
         }
     }
-    session_drift(args.seed)
+    session_drift(args.seed, &trials, &evidence)
 }
 
 /// What the other trials of the same units show of their errors: trial
@@ -213,20 +213,39 @@ fn truth_of(out: &jointlab_sim::Output) -> Vec<TruthSample> {
 }
 
 /// The 60-minute session: each method's RMSE over the first and the last 10
-/// minutes (drift would make the second larger).
-fn session_drift(seed: u64) -> Result<()> {
+/// minutes (drift would make the second larger); the best methods also with
+/// the units' history (every benchmark trial of the same units).
+fn session_drift(seed: u64, trials: &[Trial], evidence: &[[UnitEvidence; 2]]) -> Result<()> {
     let scenario = Scenario::by_name("session-60min").context("session-60min scenario")?;
-    let out = Simulator::new(scenario, seed).run_to_end();
+    let simulator = Simulator::new(scenario, seed);
+    let units = simulator.units();
+    let out = simulator.run_to_end();
     let truth = truth_of(&out);
     let roles = Roles::resolve(&out.recording, None, None)
         .map_err(|e| anyhow::anyhow!("session-60min: {e}"))?;
     let input = TwoSensorInput::from_recording(&out.recording, roles);
     let end_s = truth.last().map_or(0.0, |t| t.time_s);
+    let mut history: [UnitEvidence; 2] = Default::default();
+    for (trial, their) in trials.iter().zip(evidence) {
+        if trial.units.as_ref() == Some(&units) {
+            for (h, e) in history.iter_mut().zip(their) {
+                h.merge(e);
+            }
+        }
+    }
     println!();
     println!("| session-60min | method | RMSE first 10 min | RMSE last 10 min | last / first |");
     println!("| --- | --- | ---: | ---: | ---: |");
-    for method in [Method::Thesis, Method::Best, Method::BestStreaming] {
-        let series = method.run(&input);
+    let none: [UnitEvidence; 2] = Default::default();
+    let runs = [
+        (Method::Thesis, &none),
+        (Method::Best, &none),
+        (Method::BestStreaming, &none),
+        (Method::Best, &history),
+        (Method::BestStreaming, &history),
+    ];
+    for (method, history) in runs {
+        let series = method.run_with_history(&input, &Calibration::default(), history);
         let window = |from_s: f64, to_s: f64| {
             let samples: Vec<AngleSample> = series
                 .samples
@@ -237,9 +256,12 @@ fn session_drift(seed: u64) -> Result<()> {
             score(&samples, &truth, 0.0).rmse_deg
         };
         let (first, last) = (window(0.0, 600.0), window(end_s - 600.0, end_s + 1.0));
+        let label = match history[0].trials {
+            0 => method.name().to_owned(),
+            n => format!("{} (units' history: {n} trials)", method.name()),
+        };
         println!(
-            "| session-60min | {} | {first:.2} | {last:.2} | {:.2} |",
-            method.name(),
+            "| session-60min | {label} | {first:.2} | {last:.2} | {:.2} |",
             last / first
         );
     }
