@@ -110,12 +110,11 @@ fn free_wrist_motion_within_target_and_the_clipped_shaking_is_flagged() {
 }
 
 /// The streaming form with nothing known of the units (their first
-/// trial), where it holds. Not here, since from a cold start the target
-/// is not met there (README): the steppers turning together (the offline
-/// form's self-calibration takes them to 0.35 deg; the streaming form,
-/// which cannot fit from poses it has not seen yet, reads 0.90) and the
-/// poor units with a moving start (1.5 times: the causal axis fit takes a
-/// minute to adopt their axes). The test below has both.
+/// trial), where it holds. The steppers turning together are not here,
+/// since from a cold start the target is not met there (README): the
+/// offline form's self-calibration takes them to 0.35 deg, and the
+/// streaming form, which cannot fit from poses it has not seen yet, reads
+/// 0.90. The test below has them.
 #[test]
 fn the_streaming_form_stays_within_one_and_a_half_times_the_offline_error() {
     for (name, plateau_s) in [
@@ -123,6 +122,8 @@ fn the_streaming_form_stays_within_one_and_a_half_times_the_offline_error() {
         ("butterfly-fast", 0.3),
         ("precise", 2.0),
         ("free-wrist", 0.0),
+        // The causal axis fit must adopt the misplaced poor units' axes.
+        ("free-wrist-poor-moving", 0.0),
     ] {
         let out = simulate(name, |_| {});
         let offline = run(&out, Method::Best, plateau_s).1;

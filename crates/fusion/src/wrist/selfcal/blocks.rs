@@ -28,8 +28,12 @@ const GENTLE_G: f64 = 0.1;
 /// the same for 0.1 s, so it shows as a change the turn does not explain.
 const CONSISTENT_DEG: f64 = 0.5;
 const CONSISTENT_G: f64 = 0.005;
-/// ... both widened by this many of the two means' standard errors.
-const CONSISTENT_SES: f64 = 1.0;
+/// ... both widened by this many of the two means' standard errors (a
+/// motor's shaking leaves some of itself in a mean). Measured on the
+/// benchmark: at 0 the fast butterfly's plateaus read 0.63 deg, at 0.5
+/// 0.45, at 1 0.56; from 1.5 up the free wrist's motion gets into the fit
+/// (1.17 deg at 1.5, 1.31 at 2, against 0.99).
+const CONSISTENT_SES: f64 = 0.5;
 /// A gentle block's mean reading gives gravity's direction this well, rad
 /// (noise, and the rounding of a unit's counts) ...
 const DIRECTION_SD_RAD: f64 = 0.003;
