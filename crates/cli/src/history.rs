@@ -7,11 +7,12 @@
 
 use crate::input::{read_recording, recordings_under};
 use anyhow::Result;
-use jointlab_fusion::wrist::{self, UnitEvidence, WristParams};
-use jointlab_fusion::{Roles, TwoSensorInput};
+use jointlab_fusion::wrist::UnitEvidence;
+use jointlab_fusion::Roles;
 use jointlab_protocol::recording::Recording;
 use jointlab_protocol::SensorId;
 use jointlab_study::process::sensor_key;
+use jointlab_study::units::evidence_of_pair;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -88,7 +89,5 @@ fn evidence_of(path: &Path) -> Result<Vec<(SensorId, UnitEvidence)>> {
     let recording = read_recording(path)?;
     let roles = Roles::resolve(&recording, None, None)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    let input = TwoSensorInput::from_recording(&recording, roles);
-    let [hand, forearm] = wrist::unit_evidence(&input, &WristParams::default());
-    Ok(vec![(roles.hand, hand), (roles.forearm, forearm)])
+    Ok(evidence_of_pair(&recording, roles).into())
 }

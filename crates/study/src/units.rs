@@ -7,7 +7,7 @@
 use crate::model::{Trial, UnitRecord};
 use crate::process;
 use jointlab_fusion::wrist::{self, UnitEvidence, WristParams};
-use jointlab_fusion::TwoSensorInput;
+use jointlab_fusion::{Roles, TwoSensorInput};
 use jointlab_protocol::recording::Recording;
 use jointlab_protocol::SensorId;
 
@@ -16,10 +16,18 @@ pub fn evidence_of(
     trial: &Trial,
     recording: &Recording,
 ) -> Result<[(SensorId, UnitEvidence); 2], String> {
-    let roles = process::roles(trial, recording)?;
+    Ok(evidence_of_pair(
+        recording,
+        process::roles(trial, recording)?,
+    ))
+}
+
+/// What a recording shows of each unit of the pair `roles` (its raw
+/// readings: a six-face calibration in its metadata is not applied).
+pub fn evidence_of_pair(recording: &Recording, roles: Roles) -> [(SensorId, UnitEvidence); 2] {
     let input = TwoSensorInput::from_recording(recording, roles);
     let [hand, forearm] = wrist::unit_evidence(&input, &WristParams::default());
-    Ok([(roles.hand, hand), (roles.forearm, forearm)])
+    [(roles.hand, hand), (roles.forearm, forearm)]
 }
 
 /// The records a trial's evidence changes: each sensor's stored record

@@ -150,7 +150,7 @@ pub fn run(args: &Args) -> Result<()> {
                 }
             }
         }
-        let history = history_of(&trials, &evidence, k);
+        let history = history_of(&trials, &evidence, trial.units.as_ref(), Some(k));
         if history[0].trials > 0 {
             for method in [Method::Best, Method::BestStreaming, Method::BestAnyMounting] {
                 let series = method.run_with_history(&input, &Calibration::default(), &history);
@@ -183,16 +183,21 @@ pub fn run(args: &Args) -> Result<()> {
     session_drift(args.seed, &trials, &evidence)
 }
 
-/// What the other trials of the same units show of their errors: trial
-/// `k`'s units' history, leave-one-out (as a unit's earlier trials would
-/// be in use; none for a trial whose units no other trial shares).
-fn history_of(trials: &[Trial], evidence: &[[UnitEvidence; 2]], k: usize) -> [UnitEvidence; 2] {
+/// What the trials of `units` show of their errors, trial `except` left
+/// out (leave-one-out, as a unit's earlier trials would be in use; none
+/// when no other trial has those units).
+fn history_of(
+    trials: &[Trial],
+    evidence: &[[UnitEvidence; 2]],
+    units: Option<&Vec<(SensorId, ImuUnit)>>,
+    except: Option<usize>,
+) -> [UnitEvidence; 2] {
     let mut history: [UnitEvidence; 2] = Default::default();
-    let Some(units) = &trials[k].units else {
+    let Some(units) = units else {
         return history;
     };
     for (j, (other, their)) in trials.iter().zip(evidence).enumerate() {
-        if j != k && other.units.as_ref() == Some(units) {
+        if Some(j) != except && other.units.as_ref() == Some(units) {
             for (h, e) in history.iter_mut().zip(their) {
                 h.merge(e);
             }
@@ -225,14 +230,7 @@ fn session_drift(seed: u64, trials: &[Trial], evidence: &[[UnitEvidence; 2]]) ->
         .map_err(|e| anyhow::anyhow!("session-60min: {e}"))?;
     let input = TwoSensorInput::from_recording(&out.recording, roles);
     let end_s = truth.last().map_or(0.0, |t| t.time_s);
-    let mut history: [UnitEvidence; 2] = Default::default();
-    for (trial, their) in trials.iter().zip(evidence) {
-        if trial.units.as_ref() == Some(&units) {
-            for (h, e) in history.iter_mut().zip(their) {
-                h.merge(e);
-            }
-        }
-    }
+    let history = history_of(trials, evidence, Some(&units), None);
     println!();
     println!("| session-60min | method | RMSE first 10 min | RMSE last 10 min | last / first |");
     println!("| --- | --- | ---: | ---: | ---: |");

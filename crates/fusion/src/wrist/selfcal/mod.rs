@@ -56,11 +56,6 @@ impl SelfCalibration {
     pub fn gyro_dps(&self, gyro_dps: [f64; 3]) -> [f64; 3] {
         (DVec3::from_array(gyro_dps) / (DVec3::ONE + self.gyro_scale)).to_array()
     }
-
-    /// Fits a whole series alone ([`UnitEvidence::of_series`]).
-    pub fn of_series(series: &SensorSeries, clip_dps: f64, bias_guess_dps: DVec3) -> Self {
-        UnitEvidence::of_series(series, clip_dps, bias_guess_dps).calibration()
-    }
 }
 
 /// What a unit's trials have shown of its errors: the poses its
@@ -310,7 +305,7 @@ mod tests {
     fn turns_about_every_axis_find_the_accelerometer_errors() {
         let errors = accel_errors();
         let s = series(DVec3::ZERO, DVec3::ZERO, errors, 120.0);
-        let fit = SelfCalibration::of_series(&s, 250.0, DVec3::ZERO);
+        let fit = UnitEvidence::of_series(&s, 250.0, DVec3::ZERO).calibration();
         for axis in [DVec3::X, DVec3::Y] {
             let tilt = worst_tilt_deg(&fit, &errors, axis);
             assert!(tilt < 0.15, "{tilt} deg about {axis}");
@@ -328,11 +323,12 @@ mod tests {
         let bias = DVec3::new(2.0, -3.0, 5.0);
         // As an estimator knows the bias: half a degree per second off.
         let guess = bias + DVec3::new(0.5, -0.5, 0.3);
-        let fit = SelfCalibration::of_series(
+        let fit = UnitEvidence::of_series(
             &series(scale, bias, AccelFit::default(), 120.0),
             250.0,
             guess,
-        );
+        )
+        .calibration();
         assert!(
             (fit.gyro_scale - scale).abs().max_element() < 0.002,
             "{:?}",
