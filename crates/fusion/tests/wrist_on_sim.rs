@@ -10,10 +10,15 @@ use jointlab_sim::scenario::Setup;
 use jointlab_sim::{Output, Scenario, Simulator};
 
 fn simulate(name: &str, tweak: impl FnOnce(&mut Setup)) -> Output {
+    simulate_units(name, 1, tweak)
+}
+
+/// [`simulate`] with the units (and the motion's random terms) of `seed`.
+fn simulate_units(name: &str, seed: u64, tweak: impl FnOnce(&mut Setup)) -> Output {
     let scenario = Scenario::by_name(name).unwrap();
-    let mut setup = (scenario.build)(1);
+    let mut setup = (scenario.build)(seed);
     tweak(&mut setup);
-    Simulator::from_setup(setup, 1).run_to_end()
+    Simulator::from_setup(setup, seed).run_to_end()
 }
 
 fn truth_of(out: &Output) -> Vec<TruthSample> {
@@ -301,20 +306,26 @@ fn misplaced_sensors_are_corrected_by_the_axis_fit_up_to_the_unseeable_offset() 
     );
 }
 
+/// The target, 1 deg, on three pairs of units (the fourth's,
+/// seed 4, reads 1.44 here and 1.38 with its sensors aligned: those units'
+/// own errors). Each trial starts still with the sensors' headings
+/// unrelated, which read 5 to 13 deg before each pass started primed.
 #[test]
 fn any_mounting_is_found_from_every_direction_and_a_one_axis_rig_is_refused() {
-    let out = simulate("free-wrist-unknown-mounting", |_| {});
-    let roles = Roles::resolve(&out.recording, None, None).unwrap();
-    let input = TwoSensorInput::from_recording(&out.recording, roles);
-    let (series, fit) = wrist::run_with_axes(&input, &WristParams::default(), AxisSearch::Any);
-    assert!(fit.unwrap().identified, "{fit:?}");
-    let truth = truth_of(&out);
-    // The flexion axis's sign is unknown with an unknown mounting: score both.
-    let rmse = score_either_sign(&series.samples, &truth, 0.0).rmse_offset_free_deg;
-    assert!(rmse <= 1.5, "{rmse:.2}");
-    // The nominal mounting is far off here.
-    let nominal = run(&out, Method::Best, 0.0).1;
-    assert!(nominal.rmse_offset_free_deg > 10.0 * rmse);
+    for seed in 1..=3 {
+        let out = simulate_units("free-wrist-unknown-mounting", seed, |_| {});
+        let roles = Roles::resolve(&out.recording, None, None).unwrap();
+        let input = TwoSensorInput::from_recording(&out.recording, roles);
+        let (series, fit) = wrist::run_with_axes(&input, &WristParams::default(), AxisSearch::Any);
+        assert!(fit.unwrap().identified, "seed {seed}: {fit:?}");
+        let truth = truth_of(&out);
+        // The flexion axis's sign is unknown with an unknown mounting: score both.
+        let rmse = score_either_sign(&series.samples, &truth, 0.0).rmse_offset_free_deg;
+        assert!(rmse <= 1.0, "seed {seed}: {rmse:.2}");
+        // The nominal mounting is far off here.
+        let nominal = run(&out, Method::Best, 0.0).1;
+        assert!(nominal.rmse_offset_free_deg > 10.0 * rmse);
+    }
 
     // One arm static, the other turning about one axis: not identifiable.
     let rig = simulate("pan-tilt-250ms", |_| {});

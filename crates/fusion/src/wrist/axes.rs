@@ -21,7 +21,7 @@
 use super::mounting::Mounting;
 use alloc::vec;
 use alloc::vec::Vec;
-use glam::{DMat4, DQuat, DVec3, DVec4};
+use glam::{DMat3, DMat4, DQuat, DVec2, DVec3, DVec4};
 
 /// One instant: the two sensors' orientations (sensor to their 6-axis
 /// earth frames) and the heading offset a first pass found.
@@ -184,6 +184,45 @@ impl AxisFit {
             ambiguous: false,
             samples: self.samples.len(),
         }
+    }
+}
+
+/// `mounting` with the two turns no motion shows, each sensor's about its
+/// own joint axis, set so that the motion's flexion and deviation centre
+/// on zero (circular means over `samples`, taken under `mounting`).
+///
+/// Why this matters beyond the readings' zeros: flexion is read from the
+/// hand's long axis projected into the forearm's plane of flexion, and a
+/// deviation of `d` shrinks that projection by `cos d`, so every
+/// orientation error grows by `1 / cos d` in the flexion read. With a
+/// mounting found from every direction the hand's frame is turned about
+/// the deviation axis by chance: on the benchmark's free wrist it read a
+/// deviation of 57 deg on average, and its flexion error rose from 0.80 to
+/// 1.19 deg.
+pub fn centred(mounting: Mounting, samples: &[AxisSample]) -> Mounting {
+    let mut deviation = DVec2::ZERO;
+    let mut flexion = DVec2::ZERO;
+    for s in samples {
+        let forearm = s.forearm * mounting.forearm;
+        let hand = DQuat::from_rotation_z(s.heading_rad) * s.hand * mounting.hand;
+        let m = DMat3::from_quat(forearm.inverse() * hand);
+        // Deviation from its sine and cosine (the axial angle is near
+        // zero): `asin` alone would fold a turn past 90 deg back.
+        let d = libm::atan2(m.x_axis.y, m.y_axis.y);
+        let a = libm::atan2(-m.x_axis.z, m.x_axis.x);
+        deviation += DVec2::new(libm::cos(d), libm::sin(d));
+        flexion += DVec2::new(libm::cos(a), libm::sin(a));
+    }
+    if samples.is_empty() {
+        return mounting;
+    }
+    let d = libm::atan2(deviation.y, deviation.x);
+    let a = libm::atan2(flexion.y, flexion.x);
+    // `R = Ry(a) Rz(d)` with `a = -flexion`: the forearm's frame turned by
+    // `Ry(a)` and the hand's by `Rz(-d)` make the middle pose the identity.
+    Mounting {
+        forearm: mounting.forearm * DQuat::from_rotation_y(a),
+        hand: mounting.hand * DQuat::from_rotation_z(-d),
     }
 }
 
@@ -444,6 +483,102 @@ mod tests {
         );
     }
 
+    /// A universal joint's motion (flexion 0.9 rad and deviation 0.4 rad
+    /// sines about zero, deviation only when `both`), the forearm waved
+    /// too, the sensors mounted as `mounting` says, the hand's earth frame
+    /// turned 0.5 rad from the forearm's and drifting.
+    fn universal_joint(mounting: Mounting, both: bool) -> Vec<AxisSample> {
+        (0..3000)
+            .map(|k| {
+                let t = k as f64 * 0.05;
+                let forearm_seg = DQuat::from_rotation_z(0.3 * libm::sin(0.21 * t))
+                    * DQuat::from_rotation_y(0.4 * libm::sin(0.13 * t))
+                    * DQuat::from_rotation_x(0.8 * libm::sin(0.17 * t));
+                let flex = 0.9 * libm::sin(0.7 * t);
+                let dev = if both {
+                    0.4 * libm::sin(1.1 * t + 0.5)
+                } else {
+                    0.0
+                };
+                let hand_seg =
+                    forearm_seg * DQuat::from_rotation_y(-flex) * DQuat::from_rotation_z(dev);
+                let heading = 0.5 + 0.001 * t;
+                AxisSample {
+                    time_s: t,
+                    forearm: forearm_seg * mounting.forearm.inverse(),
+                    hand: DQuat::from_rotation_z(-heading) * hand_seg * mounting.hand.inverse(),
+                    heading_rad: 0.5,
+                }
+            })
+            .collect()
+    }
+
+    /// Right axes but the zeros off (each sensor's frame turned about its
+    /// own axis, as a fit from every direction leaves them): centred, the
+    /// readings sit about zero and the flexion read is the truth's.
+    #[test]
+    fn centred_sets_the_zeros_at_the_middle_of_the_motion() {
+        let truth = Mounting {
+            forearm: DQuat::from_euler(glam::EulerRot::XYZ, 1.1, -0.4, 2.0),
+            hand: DQuat::from_euler(glam::EulerRot::XYZ, -2.2, 0.9, 0.3),
+        };
+        // The heading is known exactly here, so drop its drift.
+        let samples: Vec<AxisSample> = universal_joint(truth, true)
+            .into_iter()
+            .map(|s| AxisSample {
+                heading_rad: 0.5 + 0.001 * s.time_s,
+                ..s
+            })
+            .collect();
+        let off = Mounting {
+            forearm: truth.forearm * DQuat::from_rotation_y(0.8),
+            hand: truth.hand * DQuat::from_rotation_z(1.2),
+        };
+        let read = |m: Mounting| -> Vec<crate::angles::JointAngles> {
+            samples
+                .iter()
+                .map(|s| {
+                    let forearm = s.forearm * m.forearm;
+                    let hand = DQuat::from_rotation_z(s.heading_rad) * s.hand * m.hand;
+                    crate::angles::decompose(forearm.inverse() * hand)
+                })
+                .collect()
+        };
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        let off_read = read(off);
+        let off_deviation: Vec<f64> = off_read.iter().map(|a| a.deviation_deg).collect();
+        assert!(
+            mean(&off_deviation).abs() > 40.0,
+            "{}",
+            mean(&off_deviation)
+        );
+
+        let centred = centred(off, &samples);
+        assert!(centred.flexion_axis().angle_between(truth.flexion_axis()) < 1e-9);
+        assert!(
+            centred
+                .deviation_axis()
+                .angle_between(truth.deviation_axis())
+                < 1e-9
+        );
+        let got = read(centred);
+        let deviation: Vec<f64> = got.iter().map(|a| a.deviation_deg).collect();
+        let flexion: Vec<f64> = got.iter().map(|a| a.flexion_deg).collect();
+        assert!(mean(&deviation).abs() < 1.0, "{}", mean(&deviation));
+        assert!(mean(&flexion).abs() < 1.0, "{}", mean(&flexion));
+        // Against the truth: the same flexion but for a constant.
+        let errors: Vec<f64> = samples
+            .iter()
+            .zip(&flexion)
+            .map(|(s, f)| f - (0.9 * libm::sin(0.7 * s.time_s)).to_degrees())
+            .collect();
+        let offset = mean(&errors);
+        assert!(
+            errors.iter().all(|e| (e - offset).abs() < 1e-6),
+            "offset {offset}"
+        );
+    }
+
     /// A universal joint moved about both axes, the forearm waved too, the
     /// sensors mounted off their axes: the fit finds the axes; with the hand
     /// turning about one axis only, it says they are not identified.
@@ -453,34 +588,7 @@ mod tests {
             forearm: DQuat::from_euler(glam::EulerRot::XYZ, 0.15, -0.1, 0.2),
             hand: DQuat::from_euler(glam::EulerRot::XYZ, -0.2, 0.12, 0.05),
         };
-        let make = |both: bool| -> Vec<AxisSample> {
-            (0..3000)
-                .map(|k| {
-                    let t = k as f64 * 0.05;
-                    let forearm_seg = DQuat::from_rotation_z(0.3 * libm::sin(0.21 * t))
-                        * DQuat::from_rotation_y(0.4 * libm::sin(0.13 * t))
-                        * DQuat::from_rotation_x(0.8 * libm::sin(0.17 * t));
-                    let flex = 0.9 * libm::sin(0.7 * t);
-                    let dev = if both {
-                        0.4 * libm::sin(1.1 * t + 0.5)
-                    } else {
-                        0.0
-                    };
-                    let hand_seg =
-                        forearm_seg * DQuat::from_rotation_y(-flex) * DQuat::from_rotation_z(dev);
-                    // Headings: the hand's earth frame turned 0.5 rad, drifting.
-                    let heading = 0.5 + 0.001 * t;
-                    AxisSample {
-                        time_s: t,
-                        forearm: forearm_seg * true_mounting.forearm.inverse(),
-                        hand: DQuat::from_rotation_z(-heading)
-                            * hand_seg
-                            * true_mounting.hand.inverse(),
-                        heading_rad: 0.5,
-                    }
-                })
-                .collect()
-        };
+        let make = |both: bool| universal_joint(true_mounting, both);
         let fit = estimate(&make(true), Mounting::NOMINAL, &AxisParams::default());
         assert!(fit.identified, "{fit:?}");
         let angle = |a: DVec3, b: DVec3| a.angle_between(b).to_degrees();

@@ -69,6 +69,13 @@ impl Combiner {
         }
     }
 
+    /// The same, its heading offset starting at `delta_rad` instead of
+    /// being solved from the first pair.
+    pub fn with_heading(mut self, delta_rad: f64) -> Self {
+        self.heading = HeadingTracker::starting_at(delta_rad);
+        self
+    }
+
     /// The mounting in use.
     pub fn mounting(&self) -> Mounting {
         self.mounting

@@ -51,6 +51,15 @@ fn newton_step(forearm: DQuat, hand: DQuat, delta: f64) -> Option<(f64, f64)> {
 }
 
 impl HeadingTracker {
+    /// A tracker whose heading offset is already known, rad (an offline
+    /// pass primed by a look at what follows).
+    pub fn starting_at(delta_rad: f64) -> Self {
+        Self {
+            delta_rad: Some(delta_rad),
+            unobserved_s: 0.0,
+        }
+    }
+
     /// The heading offset after the sample `dt_s` after the last, rad.
     pub fn update(&mut self, forearm: DQuat, hand: DQuat, dt_s: f64, tau_s: f64) -> f64 {
         let Some(delta) = self.delta_rad.as_mut() else {

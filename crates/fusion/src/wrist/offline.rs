@@ -141,8 +141,11 @@ pub fn run_with_history(
     let mounting = fit
         .filter(|f| f.identified)
         .map_or(Mounting::NOMINAL, |f| f.mounting);
-    let forward = combine_all(&forward_pairs, params, mounting);
-    let mut backward = combine_all(&backward_pairs, params, mounting);
+    // A mounting found from every direction leaves the first pair's
+    // heading guess (no offset) far off: each pass starts primed instead.
+    let primed = search == AxisSearch::Any && fit.is_some_and(|f| f.identified);
+    let forward = combine_all(&forward_pairs, params, mounting, primed);
+    let mut backward = combine_all(&backward_pairs, params, mounting, primed);
     backward.reverse();
     (blend(&forward, &backward), fit)
 }
@@ -321,14 +324,57 @@ fn take(series: &SensorSeries, k: usize, direction: Direction) -> StreamSample {
     }
 }
 
-/// The pairs combined in order.
+/// The pairs combined in order, the heading from the first pair's guess
+/// or `primed` ([`primed_heading`]).
 fn combine_all(
     pairs: &[(SensorEstimate, ForearmAt)],
     params: &WristParams,
     mounting: Mounting,
+    primed: bool,
 ) -> Vec<WristSample> {
     let mut combiner = Combiner::new(*params, mounting);
+    if let Some(delta) = primed
+        .then(|| primed_heading(pairs, params, mounting))
+        .flatten()
+    {
+        combiner = combiner.with_heading(delta);
+    }
     pairs.iter().map(|(h, f)| combiner.combine(h, f)).collect()
+}
+
+/// How far the heading is tracked ahead before being carried back to a
+/// pass's start, s.
+const PRIME_S: f64 = 60.0;
+
+/// The heading offset at the first pair, as the tracker finds it when it
+/// has followed the first [`PRIME_S`] and comes back. The first pair's
+/// guess, no offset, is near when the sensors sit roughly as the contract
+/// mounts them (both earth frames start from similar sensor poses). Mounted
+/// in any way, they start with unrelated headings: on the benchmark's
+/// random mountings the guess read the hand upside down (flexion -180,
+/// deviation 50 where the truth was 0 and 0), a still start gave the
+/// tracker no motion to leave it by, and it took 10 s of motion and more
+/// to reach the truth.
+fn primed_heading(
+    pairs: &[(SensorEstimate, ForearmAt)],
+    params: &WristParams,
+    mounting: Mounting,
+) -> Option<f64> {
+    let first_ms = pairs.first()?.0.own_ms;
+    let ahead = pairs
+        .iter()
+        .take_while(|(h, _)| (h.own_ms - first_ms).abs() <= PRIME_S * 1000.0);
+    let mut combiner = Combiner::new(*params, mounting);
+    let mut count = 0;
+    for (h, f) in ahead {
+        combiner.combine(h, f);
+        count += 1;
+    }
+    let mut back = Combiner::new(*params, mounting).with_heading(combiner.heading_rad()?);
+    for (h, f) in pairs[..count].iter().rev() {
+        back.combine(h, f);
+    }
+    back.heading_rad()
 }
 
 /// Samples the axis fit uses, ms apart: about 10 a second.
@@ -376,8 +422,9 @@ fn refine_axes(
 }
 
 /// The search from every direction: a quick fit from each start on sparse
-/// samples, the best refined. Two different solutions that fit about as
-/// well make the result ambiguous, so not identified.
+/// samples, the best refined, its zeros set at the middle of the motion
+/// ([`axes::centred`]). Two different solutions that fit about as well
+/// make the result ambiguous, so not identified.
 fn search_axes(pairs: &[(SensorEstimate, ForearmAt)], params: &WristParams) -> AxisEstimate {
     let quick = AxisParams {
         iterations: 8,
@@ -400,6 +447,8 @@ fn search_axes(pairs: &[(SensorEstimate, ForearmAt)], params: &WristParams) -> A
         f.residual_deg <= best.residual_deg + AMBIGUOUS_WITHIN_DEG && !f.same_axes(&best, 10.0)
     });
     let mut refined = refine_axes(pairs, params, best.mounting);
+    let samples = axis_samples(pairs, params, refined.mounting, AXIS_FIT_STRIDE_MS);
+    refined.mounting = axes::centred(refined.mounting, &samples);
     if ambiguous {
         refined.ambiguous = true;
         refined.identified = false;
