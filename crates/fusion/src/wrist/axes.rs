@@ -197,8 +197,8 @@ impl AxisFit {
 /// orientation error grows by `1 / cos d` in the flexion read. With a
 /// mounting found from every direction the hand's frame is turned about
 /// the deviation axis by chance: on the benchmark's free wrist it read a
-/// deviation of 57 deg on average, and its flexion error rose from 0.80 to
-/// 1.19 deg.
+/// deviation of 57 deg on average, and flexion 1.19 deg RMSE against 0.80
+/// centred.
 pub fn centred(mounting: Mounting, samples: &[AxisSample]) -> Mounting {
     let mut deviation = DVec2::ZERO;
     let mut flexion = DVec2::ZERO;

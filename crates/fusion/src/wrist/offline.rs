@@ -12,7 +12,10 @@
 //! Between pairing and combining, the joint's axes are fitted to the
 //! motion ([`super::axes`]): from the nominal mounting for `best` (sensors
 //! placed roughly as the contract says), from every direction for an
-//! unknown mounting. An estimate the motion did not show is not used.
+//! unknown mounting. An estimate the motion did not show is not used. A
+//! mounting found from every direction has its zeros set at the motion's
+//! middle ([`axes::centred`]) and each pass's heading primed from what
+//! follows (`primed_heading`).
 
 use super::axes::{self, AxisEstimate, AxisParams, AxisSample};
 use super::combine::{Combiner, ForearmAt};
