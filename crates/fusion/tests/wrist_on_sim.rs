@@ -309,7 +309,8 @@ fn misplaced_sensors_are_corrected_by_the_axis_fit_up_to_the_unseeable_offset() 
 /// The target, 1 deg, on three pairs of units (the fourth's,
 /// seed 4, reads 1.44 here and 1.38 with its sensors aligned: those units'
 /// own errors). Each trial starts still with the sensors' headings
-/// unrelated, which read 5 to 13 deg before each pass started primed.
+/// unrelated: with the zeros centred but no primed heading, seeds 2 and 3
+/// read 2.0 and 12.9 deg; with neither, seed 1 read 1.19.
 #[test]
 fn any_mounting_is_found_from_every_direction_and_a_one_axis_rig_is_refused() {
     for seed in 1..=3 {

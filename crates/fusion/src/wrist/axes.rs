@@ -200,6 +200,9 @@ impl AxisFit {
 /// deviation of 57 deg on average, and flexion 1.19 deg RMSE against 0.80
 /// centred.
 pub fn centred(mounting: Mounting, samples: &[AxisSample]) -> Mounting {
+    if samples.is_empty() {
+        return mounting;
+    }
     let mut deviation = DVec2::ZERO;
     let mut flexion = DVec2::ZERO;
     for s in samples {
@@ -212,9 +215,6 @@ pub fn centred(mounting: Mounting, samples: &[AxisSample]) -> Mounting {
         let a = libm::atan2(-m.x_axis.z, m.x_axis.x);
         deviation += DVec2::new(libm::cos(d), libm::sin(d));
         flexion += DVec2::new(libm::cos(a), libm::sin(a));
-    }
-    if samples.is_empty() {
-        return mounting;
     }
     let d = libm::atan2(deviation.y, deviation.x);
     let a = libm::atan2(flexion.y, flexion.x);

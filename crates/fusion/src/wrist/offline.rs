@@ -364,17 +364,17 @@ fn primed_heading(
     mounting: Mounting,
 ) -> Option<f64> {
     let first_ms = pairs.first()?.0.own_ms;
-    let ahead = pairs
+    let count = pairs
         .iter()
-        .take_while(|(h, _)| (h.own_ms - first_ms).abs() <= PRIME_S * 1000.0);
-    let mut combiner = Combiner::new(*params, mounting);
-    let mut count = 0;
+        .take_while(|(h, _)| (h.own_ms - first_ms).abs() <= PRIME_S * 1000.0)
+        .count();
+    let ahead = &pairs[..count];
+    let mut forward = Combiner::new(*params, mounting);
     for (h, f) in ahead {
-        combiner.combine(h, f);
-        count += 1;
+        forward.combine(h, f);
     }
-    let mut back = Combiner::new(*params, mounting).with_heading(combiner.heading_rad()?);
-    for (h, f) in pairs[..count].iter().rev() {
+    let mut back = Combiner::new(*params, mounting).with_heading(forward.heading_rad()?);
+    for (h, f) in ahead.iter().rev() {
         back.combine(h, f);
     }
     back.heading_rad()
