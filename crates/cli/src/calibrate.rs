@@ -95,6 +95,21 @@ pub fn run(args: &Args) -> Result<()> {
                 "deviation axis in the hand sensor {} (x, y, z): {:.4}, {:.4}, {:.4}",
                 roles.hand, j2.x, j2.y, j2.z
             );
+            // Where each segment's long axis sits at zero flexion and
+            // deviation: for an unknown mounting, the motion's middle
+            // (`axes::centred`); else the nominal frame turned onto the axes.
+            let [x1, x2] = [
+                fit.mounting.forearm_segment_axis(),
+                fit.mounting.hand_segment_axis(),
+            ];
+            println!(
+                "zero pose: segment axis in the forearm sensor {} (x, y, z): {:.4}, {:.4}, {:.4}",
+                roles.forearm, x1.x, x1.y, x1.z
+            );
+            println!(
+                "zero pose: segment axis in the hand sensor {} (x, y, z): {:.4}, {:.4}, {:.4}",
+                roles.hand, x2.x, x2.y, x2.z
+            );
             println!(
                 "fit: {} samples, residual {:.2} deg, excitation {:.3}",
                 fit.samples, fit.residual_deg, fit.excitation

@@ -53,3 +53,44 @@ fn axes_of_free_motion_are_identified_and_a_one_axis_rig_is_not() {
         "{out}"
     );
 }
+
+/// The numbers after a line's last ": ", as a vector.
+fn vector_on(out: &str, prefix: &str) -> [f64; 3] {
+    let line = out
+        .lines()
+        .find(|l| l.starts_with(prefix))
+        .unwrap_or_else(|| panic!("no line starting {prefix:?} in {out}"));
+    let v: Vec<f64> = line
+        .rsplit(": ")
+        .next()
+        .unwrap()
+        .split(", ")
+        .map(|v| v.parse().unwrap())
+        .collect();
+    [v[0], v[1], v[2]]
+}
+
+#[test]
+fn an_unknown_mounting_prints_where_each_segment_lies_at_zero() {
+    let free = simulate("free-wrist-unknown-mounting");
+    let (ok, out, err) = run(&[
+        "calibrate",
+        "axes",
+        free.to_str().unwrap(),
+        "--any-mounting",
+    ]);
+    assert!(ok, "{err}");
+    assert_eq!(out.lines().last(), Some("identified"), "{out}");
+    let dot = |a: [f64; 3], b: [f64; 3]| a.iter().zip(&b).map(|(x, y)| x * y).sum::<f64>();
+    let flexion = vector_on(&out, "flexion axis in the forearm sensor 12");
+    let deviation = vector_on(&out, "deviation axis in the hand sensor 11");
+    let forearm = vector_on(&out, "zero pose: segment axis in the forearm sensor 12");
+    let hand = vector_on(&out, "zero pose: segment axis in the hand sensor 11");
+    // Each long axis is a unit vector across its sensor's joint axis ...
+    for (segment, axis) in [(forearm, flexion), (hand, deviation)] {
+        assert!((dot(segment, segment) - 1.0).abs() < 1e-3, "{out}");
+        assert!(dot(segment, axis).abs() < 1e-3, "{out}");
+    }
+    // ... and a strapped-on-at-random sensor's is not its own x axis.
+    assert!(forearm[0] < 0.99 || hand[0] < 0.99, "{out}");
+}

@@ -46,4 +46,15 @@ impl Mounting {
     pub fn deviation_axis(&self) -> DVec3 {
         self.hand * DVec3::Z
     }
+
+    /// The forearm's long axis (towards the elbow) in the forearm sensor's
+    /// frame: with the hand's, where the angles read zero.
+    pub fn forearm_segment_axis(&self) -> DVec3 {
+        self.forearm * DVec3::X
+    }
+
+    /// The hand's long axis (towards the wrist) in the hand sensor's frame.
+    pub fn hand_segment_axis(&self) -> DVec3 {
+        self.hand * DVec3::X
+    }
 }
