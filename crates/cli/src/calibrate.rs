@@ -86,30 +86,32 @@ pub fn run(args: &Args) -> Result<()> {
             };
             let (_, fit) = wrist::run_with_axes(&input, &WristParams::default(), search);
             let fit = fit.ok_or_else(|| anyhow!("{shown}: no samples to fit"))?;
-            let [j1, j2] = [fit.mounting.flexion_axis(), fit.mounting.deviation_axis()];
-            println!(
-                "flexion axis in the forearm sensor {} (x, y, z): {:.4}, {:.4}, {:.4}",
-                roles.forearm, j1.x, j1.y, j1.z
-            );
-            println!(
-                "deviation axis in the hand sensor {} (x, y, z): {:.4}, {:.4}, {:.4}",
-                roles.hand, j2.x, j2.y, j2.z
-            );
-            // Where each segment's long axis sits at zero flexion and
+            let m = &fit.mounting;
+            // Then where each segment's long axis sits at zero flexion and
             // deviation: for an unknown mounting, the motion's middle
             // (`axes::centred`); else the nominal frame turned onto the axes.
-            let [x1, x2] = [
-                fit.mounting.forearm_segment_axis(),
-                fit.mounting.hand_segment_axis(),
+            let lines = [
+                ("flexion axis", "forearm", roles.forearm, m.flexion_axis()),
+                ("deviation axis", "hand", roles.hand, m.deviation_axis()),
+                (
+                    "zero pose: segment axis",
+                    "forearm",
+                    roles.forearm,
+                    m.forearm_segment_axis(),
+                ),
+                (
+                    "zero pose: segment axis",
+                    "hand",
+                    roles.hand,
+                    m.hand_segment_axis(),
+                ),
             ];
-            println!(
-                "zero pose: segment axis in the forearm sensor {} (x, y, z): {:.4}, {:.4}, {:.4}",
-                roles.forearm, x1.x, x1.y, x1.z
-            );
-            println!(
-                "zero pose: segment axis in the hand sensor {} (x, y, z): {:.4}, {:.4}, {:.4}",
-                roles.hand, x2.x, x2.y, x2.z
-            );
+            for (what, segment, id, v) in lines {
+                println!(
+                    "{what} in the {segment} sensor {id} (x, y, z): {:.4}, {:.4}, {:.4}",
+                    v.x, v.y, v.z
+                );
+            }
             println!(
                 "fit: {} samples, residual {:.2} deg, excitation {:.3}",
                 fit.samples, fit.residual_deg, fit.excitation

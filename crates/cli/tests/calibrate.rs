@@ -31,16 +31,7 @@ fn axes_of_free_motion_are_identified_and_a_one_axis_rig_is_not() {
     );
     assert!(out.lines().last() == Some("identified"), "{out}");
     // The misplaced flexion axis is near, but not on, the nominal y.
-    let axis: Vec<f64> = out
-        .lines()
-        .next()
-        .unwrap()
-        .rsplit(": ")
-        .next()
-        .unwrap()
-        .split(", ")
-        .map(|v| v.parse().unwrap())
-        .collect();
+    let axis = vector_on(&out, "flexion axis in the forearm sensor 12");
     assert!(axis[1].abs() > 0.9 && axis[1].abs() < 0.9999, "{axis:?}");
 
     let rig = simulate("precise");
