@@ -114,6 +114,33 @@ fn free_wrist_motion_within_target_and_the_clipped_shaking_is_flagged() {
     assert!(series.quality[300].rest, "{:?}", series.quality[300]);
 }
 
+/// The hour-long session: the last 10 minutes no worse than 1.2
+/// times the first 10, offline. And the person's swings must not bend the
+/// self-calibration: with the poses of blocks turning up to 60 deg/s the
+/// first 10 minutes read 0.59 deg; from those turning under 30 deg/s, 0.38.
+#[test]
+fn an_hour_long_session_does_not_drift_and_its_swings_do_not_bend_the_fit() {
+    let out = simulate("session-60min", |_| {});
+    let (series, _) = run(&out, Method::Best, 0.0);
+    let truth = truth_of(&out);
+    let end_s = truth.last().unwrap().time_s;
+    let rmse_deg = |from_s: f64, to_s: f64| {
+        let window: Vec<_> = series
+            .samples
+            .iter()
+            .filter(|a| (from_s..to_s).contains(&a.time_s))
+            .copied()
+            .collect();
+        score(&window, &truth, 0.0).rmse_deg
+    };
+    let (first, last) = (rmse_deg(0.0, 600.0), rmse_deg(end_s - 600.0, end_s + 1.0));
+    assert!(
+        last <= 1.2 * first,
+        "last {last:.2} against first {first:.2}"
+    );
+    assert!(first <= 0.5, "first 10 minutes {first:.2}");
+}
+
 /// The streaming form with nothing known of the units (their first
 /// trial), where it holds. The steppers turning together are not here,
 /// since from a cold start the target is not met there (README): the

@@ -13,7 +13,7 @@
 //! | [`blocks`] | the samples in 0.25 s blocks: gravity where the motion is gentle, the gyroscope's turn |
 //! | [`accel_fit`] | the accelerometer's offsets and symmetric scale, from the poses' magnitudes |
 //! | [`gyro_fit`] | the gyroscope's scale (and mean bias), from the turns between gentle blocks |
-//! | this file | [`UnitEvidence`], what a trial shows, pooled across a unit's trials; [`SelfCalibration`], the corrections it supports |
+//! | this file | [`UnitEvidence`], what a trial shows (from the gentle blocks that turn slowly: a person's fast swings carry the limb's own acceleration), pooled across a unit's trials; [`SelfCalibration`], the corrections it supports |
 //!
 //! Only the offline form fits from the trial itself
 //! ([`super::unit_evidence`]): a causal fit needs 15 to 30 s of a trial's
@@ -37,6 +37,33 @@ use gyro_fit::{GyroFit, ScaleEvidence};
 /// deviation is under this (else it stays at zero: a scale the motion
 /// barely showed would only add the fit's noise).
 const SCALE_SD_APPLIED: f64 = 0.004;
+
+/// The poses come from blocks turning slower than this, deg/s ...
+const SLOW_RATE_DPS: f64 = 30.0;
+/// ... or, for a sensor that seldom turns so slowly, slower than this
+/// many times the rate of its slowest tenth of gentle blocks.
+const SLOW_RATE_FACTOR: f64 = 1.5;
+
+/// The fastest turn, deg/s, at which a gentle block's reading counts as
+/// a pose: a person's limb turning at 30 to 60 deg/s swings the sensor
+/// about an elbow or a shoulder and adds that swing's acceleration (the
+/// 60-minute session's first 10 minutes read 0.59 deg RMSE with the poses
+/// up to 60 deg/s, 0.38 with those under 30), while a motor's shaft that never slows (the real
+/// pitch recording sweeps at 46 deg/s) turns the sensor about itself and
+/// its blocks read gravity alone.
+fn slow_rate_dps(blocks: &[Block]) -> f64 {
+    let mut rates: Vec<f64> = blocks
+        .iter()
+        .filter(|b| b.gentle)
+        .map(|b| b.rate_dps.length())
+        .collect();
+    if rates.is_empty() {
+        return SLOW_RATE_DPS;
+    }
+    rates.sort_by(f64::total_cmp);
+    let slowest_tenth_dps = rates[rates.len() / 10];
+    SLOW_RATE_DPS.max(SLOW_RATE_FACTOR * slowest_tenth_dps)
+}
 
 /// A sensor's corrections.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -92,18 +119,24 @@ impl UnitEvidence {
         Self::of_blocks(&blocks_of(series, clip_dps, bias_dps)).evidence
     }
 
-    /// The poses of the gentle blocks, then the gyroscope's windows between
-    /// them against the directions the poses' fit corrects; and the mean
-    /// bias beyond the one the blocks were integrated with.
+    /// The poses of the gentle blocks that turn slowly enough
+    /// ([`slow_rate_dps`]), then the gyroscope's windows between those
+    /// against the directions the poses' fit corrects; and the mean bias
+    /// beyond the one the blocks were integrated with.
     fn of_blocks(blocks: &[Block]) -> BlocksEvidence {
-        let gentle = || blocks.iter().filter(|b| b.gentle);
+        let max_rate_dps = slow_rate_dps(blocks);
+        let used = || {
+            blocks
+                .iter()
+                .filter(move |b| b.gentle && b.rate_dps.length() < max_rate_dps)
+        };
         let mut poses = PoseCells::default();
-        for b in gentle() {
+        for b in used() {
             poses.add(b.accel_g, b.direction_sd_rad);
         }
         let accel = AccelFit::of_poses(&poses.poses());
         let mut gyro = GyroFit::default();
-        for b in gentle() {
+        for b in used() {
             gyro.add(*b, accel.apply(b.accel_g).normalize_or_zero());
         }
         BlocksEvidence {
@@ -315,6 +348,45 @@ mod tests {
             "{:?}",
             fit.accel
         );
+    }
+
+    /// A limb turning about each axis in turn (from a tilted start), 36 s
+    /// at `slow_dps` then 36 s at `fast_dps` (18 s one way, 18 s back),
+    /// its sensor `lever_m` from the turn's centre (sensor frame, m): it
+    /// also feels the centripetal acceleration, as a forearm swung at the
+    /// shoulder does.
+    fn swinging(slow_dps: f64, fast_dps: f64, lever_m: DVec3, accel: AccelFit) -> SensorSeries {
+        let mut s = SensorSeries::default();
+        let mut q = DQuat::from_axis_angle(DVec3::new(1.0, 1.0, 0.0).normalize(), 50.0 * DEG);
+        for k in 0..21_600 {
+            let t = k as f64 / 100.0;
+            let axis = [DVec3::X, DVec3::Y, DVec3::Z][(t / 72.0) as usize % 3];
+            let speed = if t % 72.0 < 36.0 { slow_dps } else { fast_dps };
+            let rate_dps = axis * speed * libm::sin(t / 18.0 * core::f64::consts::PI).signum();
+            q = (q * DQuat::from_scaled_axis(rate_dps * DEG * 0.01)).normalize();
+            let w = rate_dps * DEG;
+            let centripetal_g = w.cross(w.cross(lever_m)) / 9.806_65;
+            let up = q.inverse() * DVec3::Z;
+            let measured = (glam::DMat3::IDENTITY + accel.scale) * up + accel.offset_g;
+            s.timestamp_ms.push(k as i64 * 10);
+            s.aligned_ms.push(k as f64 * 10.0);
+            s.accel_g.push((measured + centripetal_g).to_array());
+            s.gyro_dps.push(rate_dps.to_array());
+        }
+        s
+    }
+
+    #[test]
+    fn a_limbs_fast_swings_do_not_bend_the_fit_when_it_also_turns_slowly() {
+        let errors = accel_errors();
+        // 45 deg/s, 40 cm from the shoulder: up to 0.025 g of swing.
+        let lever_m = DVec3::new(-0.3, 0.2, 0.2);
+        let s = swinging(10.0, 45.0, lever_m, errors);
+        let fit = UnitEvidence::of_series(&s, 250.0, DVec3::ZERO).calibration();
+        // From the slow turns alone 0.0016 g off; from every gentle block
+        // (the swings' poses too) it read 0.010.
+        let off_g = (fit.accel.offset_g - errors.offset_g).length();
+        assert!(off_g < 0.004, "{off_g} g off: {:?}", fit.accel);
     }
 
     #[test]
