@@ -82,6 +82,29 @@ pub fn score_either_sign(
     }
 }
 
+/// The RMSE, deg, over the first and over the last `window_s` of a long
+/// session (the truth's time span): drift shows as the second grown
+/// against the first.
+pub fn first_and_last_rmse_deg(
+    output: &[AngleSample],
+    truth: &[TruthSample],
+    window_s: f64,
+) -> (f64, f64) {
+    let last_from_s = truth.last().map_or(0.0, |t| t.time_s) - window_s;
+    let rmse_deg = |within: &dyn Fn(f64) -> bool| {
+        let window: Vec<AngleSample> = output
+            .iter()
+            .filter(|a| within(a.time_s))
+            .copied()
+            .collect();
+        score(&window, truth, 0.0).rmse_deg
+    };
+    (
+        rmse_deg(&|t| (0.0..window_s).contains(&t)),
+        rmse_deg(&|t| t >= last_from_s),
+    )
+}
+
 /// Scores `output` against `truth`, matching samples by time (to 0.5 ms).
 /// Plateaus are runs where the truth stays within 0.01 deg for at least
 /// `min_plateau_s` (0 disables them).

@@ -2,7 +2,9 @@
 //! targets: the thesis's rigs, free wrist activity, other sampling rates, a
 //! poor radio link, and the streaming form beside the offline one.
 
-use jointlab_fusion::evaluate::{score, score_either_sign, Scores, TruthSample};
+use jointlab_fusion::evaluate::{
+    first_and_last_rmse_deg, score, score_either_sign, Scores, TruthSample,
+};
 use jointlab_fusion::wrist::{self, AxisSearch, UnitEvidence, WristParams};
 use jointlab_fusion::{AngleSeries, Calibration, Method, Roles, TwoSensorInput};
 use jointlab_sim::imu::ImuModel;
@@ -122,18 +124,7 @@ fn free_wrist_motion_within_target_and_the_clipped_shaking_is_flagged() {
 fn an_hour_long_session_does_not_drift_and_its_swings_do_not_bend_the_fit() {
     let out = simulate("session-60min", |_| {});
     let (series, _) = run(&out, Method::Best, 0.0);
-    let truth = truth_of(&out);
-    let end_s = truth.last().unwrap().time_s;
-    let rmse_deg = |from_s: f64, to_s: f64| {
-        let window: Vec<_> = series
-            .samples
-            .iter()
-            .filter(|a| (from_s..to_s).contains(&a.time_s))
-            .copied()
-            .collect();
-        score(&window, &truth, 0.0).rmse_deg
-    };
-    let (first, last) = (rmse_deg(0.0, 600.0), rmse_deg(end_s - 600.0, end_s + 1.0));
+    let (first, last) = first_and_last_rmse_deg(&series.samples, &truth_of(&out), 600.0);
     assert!(
         last <= 1.2 * first,
         "last {last:.2} against first {first:.2}"

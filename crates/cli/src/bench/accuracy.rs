@@ -7,9 +7,11 @@ use super::peers;
 use crate::input::read_recording;
 use anyhow::{Context, Result};
 use flate2::read::MultiGzDecoder;
-use jointlab_fusion::evaluate::{score, score_either_sign, Scores, TruthSample};
+use jointlab_fusion::evaluate::{
+    first_and_last_rmse_deg, score, score_either_sign, Scores, TruthSample,
+};
 use jointlab_fusion::wrist::{self, UnitEvidence, WristParams};
-use jointlab_fusion::{AngleSample, Calibration, Method, Roles, TwoSensorInput};
+use jointlab_fusion::{Calibration, Method, Roles, TwoSensorInput};
 use jointlab_protocol::recording::Recording;
 use jointlab_protocol::SensorId;
 use jointlab_sim::imu::ImuUnit;
@@ -229,7 +231,6 @@ fn session_drift(seed: u64, trials: &[Trial], evidence: &[[UnitEvidence; 2]]) ->
     let roles = Roles::resolve(&out.recording, None, None)
         .map_err(|e| anyhow::anyhow!("session-60min: {e}"))?;
     let input = TwoSensorInput::from_recording(&out.recording, roles);
-    let end_s = truth.last().map_or(0.0, |t| t.time_s);
     let history = history_of(trials, evidence, Some(&units), None);
     println!();
     println!("| session-60min | method | RMSE first 10 min | RMSE last 10 min | last / first |");
@@ -244,16 +245,7 @@ fn session_drift(seed: u64, trials: &[Trial], evidence: &[[UnitEvidence; 2]]) ->
     ];
     for (method, history) in runs {
         let series = method.run_with_history(&input, &Calibration::default(), history);
-        let window = |from_s: f64, to_s: f64| {
-            let samples: Vec<AngleSample> = series
-                .samples
-                .iter()
-                .filter(|a| (from_s..to_s).contains(&a.time_s))
-                .copied()
-                .collect();
-            score(&samples, &truth, 0.0).rmse_deg
-        };
-        let (first, last) = (window(0.0, 600.0), window(end_s - 600.0, end_s + 1.0));
+        let (first, last) = first_and_last_rmse_deg(&series.samples, &truth, 600.0);
         let label = match history[0].trials {
             0 => method.name().to_owned(),
             n => format!("{} (units' history: {n} trials)", method.name()),
