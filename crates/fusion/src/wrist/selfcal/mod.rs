@@ -45,12 +45,12 @@ const SLOW_RATE_DPS: f64 = 30.0;
 const SLOW_RATE_FACTOR: f64 = 1.5;
 
 /// The fastest turn, deg/s, at which a gentle block's reading counts as
-/// a pose: a person's limb turning at 30 to 60 deg/s swings the sensor
+/// a pose. A person's limb turning at 30 to 60 deg/s swings the sensor
 /// about an elbow or a shoulder and adds that swing's acceleration (the
 /// 60-minute session's first 10 minutes read 0.59 deg RMSE with the poses
-/// up to 60 deg/s, 0.38 with those under 30), while a motor's shaft that never slows (the real
-/// pitch recording sweeps at 46 deg/s) turns the sensor about itself and
-/// its blocks read gravity alone.
+/// up to 60 deg/s, 0.38 with those under 30). A motor's shaft that never
+/// slows (the real pitch recording sweeps at 46 deg/s) turns the sensor
+/// about itself, and its blocks read gravity alone.
 fn slow_rate_dps(blocks: &[Block]) -> f64 {
     let mut rates: Vec<f64> = blocks
         .iter()
@@ -60,9 +60,9 @@ fn slow_rate_dps(blocks: &[Block]) -> f64 {
     if rates.is_empty() {
         return SLOW_RATE_DPS;
     }
-    rates.sort_by(f64::total_cmp);
-    let slowest_tenth_dps = rates[rates.len() / 10];
-    SLOW_RATE_DPS.max(SLOW_RATE_FACTOR * slowest_tenth_dps)
+    let tenth = rates.len() / 10;
+    let (_, slowest_tenth_dps, _) = rates.select_nth_unstable_by(tenth, f64::total_cmp);
+    SLOW_RATE_DPS.max(SLOW_RATE_FACTOR * *slowest_tenth_dps)
 }
 
 /// A sensor's corrections.
