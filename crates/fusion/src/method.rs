@@ -87,6 +87,7 @@ impl Method {
                     AngleSeries {
                         samples: out.iter().map(|w| w.angle).collect(),
                         quality: out.iter().map(|w| w.quality).collect(),
+                        caveats: Default::default(),
                     }
                 };
                 for s in &mut series.samples {

@@ -134,18 +134,19 @@ pub fn run(args: &Args) -> Result<()> {
         ];
         for (method, calibration) in runs {
             let series = method.run_calibrated(&input, &calibration);
-            let s = if method == Method::BestAnyMounting {
-                // An unknown mounting leaves the flexion axis's sign and zero unknown.
+            // An unknown mounting leaves the flexion axis's sign and zero unknown.
+            let sign_free = method == Method::BestAnyMounting || series.caveats.sign_unknown;
+            let s = if sign_free {
                 score_either_sign(&series.samples, &trial.truth, trial.min_plateau_s)
             } else {
                 score(&series.samples, &trial.truth, trial.min_plateau_s)
             };
-            let label = if method == Method::BestAnyMounting {
-                "best-any-mounting (sign and offset aside)"
+            let label = if sign_free {
+                format!("{} (sign and offset aside)", method.name())
             } else {
-                method.name()
+                method.name().to_owned()
             };
-            print_row(&trial.name, label, &s);
+            print_row(&trial.name, &label, &s);
             if args.detail {
                 for p in &s.plateaus {
                     println!("|  | plateau {:.1}-{:.1} s | set {:.2} | read {:.2} | err {:+.2} | | | | |", p.start_s, p.end_s, p.set_deg, p.reading_deg, p.reading_deg - p.set_deg);
@@ -156,7 +157,7 @@ pub fn run(args: &Args) -> Result<()> {
         if history[0].trials > 0 {
             for method in [Method::Best, Method::BestStreaming, Method::BestAnyMounting] {
                 let series = method.run_with_history(&input, &Calibration::default(), &history);
-                let s = if method == Method::BestAnyMounting {
+                let s = if method == Method::BestAnyMounting || series.caveats.sign_unknown {
                     score_either_sign(&series.samples, &trial.truth, trial.min_plateau_s)
                 } else {
                     score(&series.samples, &trial.truth, trial.min_plateau_s)

@@ -144,6 +144,7 @@ pub fn run(input: &TwoSensorInput, params: &ThesisParams) -> AngleSeries {
     AngleSeries {
         samples,
         quality: Vec::new(),
+        caveats: Default::default(),
     }
 }
 

@@ -12,13 +12,15 @@ use super::stream::WristSample;
 use super::WristParams;
 use crate::angles::{decompose, Unwrapper};
 use crate::output::{AngleSample, Quality};
-use glam::DQuat;
+use glam::{DQuat, DVec3};
 
 /// The forearm at a hand sample's instant (interpolated or carried).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ForearmAt {
     /// Sensor to the 6-axis earth frame.
     pub orientation: DQuat,
+    /// Angular rate with the bias removed, sensor frame, rad/s.
+    pub rate_rad_s: DVec3,
     pub rest: bool,
     pub disturbed: bool,
     pub saturated: bool,
@@ -31,6 +33,7 @@ impl ForearmAt {
     pub fn from_estimate(e: &SensorEstimate, orientation: DQuat) -> Self {
         Self {
             orientation,
+            rate_rad_s: e.rate_rad_s,
             rest: e.rest,
             disturbed: e.disturbed,
             saturated: e.saturated,
@@ -42,6 +45,7 @@ impl ForearmAt {
     /// Between estimates `a` and `b`, a fraction `f` of the way.
     pub fn between(a: &SensorEstimate, b: &SensorEstimate, f: f64) -> Self {
         let mut at = Self::from_estimate(b, a.orientation.slerp(b.orientation, f));
+        at.rate_rad_s = a.rate_rad_s.lerp(b.rate_rad_s, f);
         at.saturated |= a.saturated;
         at.rest &= a.rest;
         at.confidence = at.confidence.min(a.confidence);
@@ -115,6 +119,7 @@ impl Combiner {
                 gap: hand.gap || forearm.gap,
                 saturation: hand.saturated || forearm.saturated,
                 confidence: hand.confidence * forearm.confidence * self.heading.confidence(),
+                heading_unobserved: false,
             },
         }
     }

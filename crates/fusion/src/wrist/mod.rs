@@ -25,6 +25,7 @@ pub mod axes;
 pub mod combine;
 pub mod declip;
 pub mod heading;
+pub mod hinge;
 pub mod mounting;
 pub mod offline;
 pub mod params;

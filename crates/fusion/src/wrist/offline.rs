@@ -26,9 +26,10 @@ use super::stream::{WristSample, WristStream};
 use super::WristParams;
 use crate::angles::wrap_180;
 use crate::input::{SensorSeries, StreamSample, TwoSensorInput};
-use crate::output::{AngleSeries, Quality};
+use super::hinge::{self, HeadingFilter, HeadingStep, HingeAxes, HingeFit, HingeSample};
+use crate::output::{AngleSample, AngleSeries, Caveats, Quality};
 use alloc::vec::Vec;
-use glam::DVec3;
+use glam::{DQuat, DVec3};
 
 /// Where the axis fit starts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -136,9 +137,33 @@ pub fn run_with_history(
     );
     let forward_pairs = forward.pairs();
     let backward_pairs = backward.pairs();
+    let hinge = fit_hinge(&forward_pairs);
+    if search != AxisSearch::None && hinge.is_hinge() {
+        let model = HingeModel::of(&hinge, &forward_pairs);
+        if model.vertical || !model.near_nominal {
+            return (hinge_series(&forward_pairs, &model, params), None);
+        }
+    }
+    let mut caveats = Caveats {
+        deviation_not_measured: hinge.is_hinge(),
+        ..Caveats::default()
+    };
     let fit = match search {
         AxisSearch::None => None,
-        AxisSearch::Nominal => Some(refine_axes(&forward_pairs, params, Mounting::NOMINAL)),
+        AxisSearch::Nominal => {
+            let nominal = refine_axes(&forward_pairs, params, Mounting::NOMINAL);
+            // The contract's mounting fits when the fit from it converged on
+            // a universal joint, whether or not the motion pinned its axes.
+            let fits = nominal.identified || nominal.residual_deg <= AxisParams::default().max_residual_deg;
+            if fits || hinge.is_hinge() {
+                Some(nominal)
+            } else {
+                let any = search_axes(&forward_pairs, params);
+                caveats.sign_unknown = any.identified;
+                caveats.mounting_not_identified = !any.identified;
+                Some(if any.identified { any } else { nominal })
+            }
+        }
         AxisSearch::Any => Some(search_axes(&forward_pairs, params)),
     };
     let mounting = fit
@@ -146,11 +171,192 @@ pub fn run_with_history(
         .map_or(Mounting::NOMINAL, |f| f.mounting);
     // A mounting found from every direction leaves the first pair's
     // heading guess (no offset) far off: each pass starts primed instead.
-    let primed = search == AxisSearch::Any && fit.is_some_and(|f| f.identified);
+    let primed = fit.is_some_and(|f| f.identified) && (search == AxisSearch::Any || caveats.sign_unknown);
     let forward = combine_all(&forward_pairs, params, mounting, primed);
     let mut backward = combine_all(&backward_pairs, params, mounting, primed);
     backward.reverse();
-    (blend(&forward, &backward), fit)
+    let mut series = blend(&forward, &backward);
+    if caveats.mounting_not_identified {
+        for q in &mut series.quality {
+            q.confidence = q.confidence.min(UNIDENTIFIED_CONFIDENCE);
+        }
+    }
+    series.caveats = caveats;
+    (series, fit)
+}
+
+/// The highest confidence of any sample of a recording whose mounting
+/// could not be identified.
+pub const UNIDENTIFIED_CONFIDENCE: f64 = 0.3;
+
+/// Pairs the hinge fit takes at most (about one every 100 ms of a 10-minute trial).
+const HINGE_FIT_SAMPLES: usize = 6000;
+
+/// The hinge fit on the pass's pairs, thinned.
+fn fit_hinge(pairs: &[(SensorEstimate, ForearmAt)]) -> HingeFit {
+    let stride = pairs.len().div_ceil(HINGE_FIT_SAMPLES).max(1);
+    let samples: Vec<HingeSample> = pairs
+        .iter()
+        .step_by(stride)
+        .map(|(h, f)| HingeSample::of_pair(h, f))
+        .collect();
+    hinge::fit_axes(&samples)
+}
+
+/// A hinge's axes made ready for its angle.
+struct HingeModel {
+    axes: HingeAxes,
+    /// Both axes within [`NOMINAL_WITHIN_DEG`] of the contract's flexion axis.
+    near_nominal: bool,
+    /// The axis is within [`hinge::VERTICAL_DEG`] of vertical most of the time.
+    vertical: bool,
+}
+
+/// How far from the contract's flexion axis a hinge's may lie and still be
+/// taken as mounted as the contract says, deg (a sensor strapped on a
+/// little crooked).
+const NOMINAL_WITHIN_DEG: f64 = 30.0;
+/// The first seconds whose poses set a forearm axis the motion did not
+/// show, s.
+const FOREARM_AXIS_FROM_S: f64 = 5.0;
+
+impl HingeModel {
+    fn of(fit: &HingeFit, pairs: &[(SensorEstimate, ForearmAt)]) -> Self {
+        let mut hand = fit.axes.hand;
+        // A forearm that never turned across the axis does not show it:
+        // it is where the hand's lies in the forearm's frame at the start,
+        // the earth frames taken as one (the heading filter then follows
+        // any drift).
+        let forearm = if fit.forearm_identified() {
+            fit.axes.forearm
+        } else {
+            let first_ms = pairs.first().map_or(0.0, |(h, _)| h.own_ms);
+            let sum: DVec3 = pairs
+                .iter()
+                .take_while(|(h, _)| (h.own_ms - first_ms).abs() <= FOREARM_AXIS_FROM_S * 1000.0)
+                .map(|(h, f)| f.orientation.inverse() * (h.orientation * hand))
+                .sum();
+            sum.try_normalize().unwrap_or(DVec3::Y)
+        };
+        // The contract's flexion axis is y in both frames: point both axes
+        // its way when they lie near it, so that its sign applies.
+        let mut forearm = forearm;
+        if forearm.y < 0.0 {
+            forearm = -forearm;
+        }
+        if hand.y < 0.0 {
+            hand = -hand;
+        }
+        let within = |v: DVec3| v.y >= libm::cos(NOMINAL_WITHIN_DEG.to_radians());
+        let near_nominal = within(hand) && within(forearm);
+        // Where neither lies near y, the two signs must agree with each
+        // other: the axis's vertical part is the same in both earth frames.
+        if !near_nominal {
+            let agreement: f64 = pairs
+                .iter()
+                .map(|(h, f)| (f.orientation * forearm).z * (h.orientation * hand).z)
+                .sum();
+            if agreement < 0.0 {
+                hand = -hand;
+            }
+        }
+        let vertical_z = libm::cos(hinge::VERTICAL_DEG.to_radians());
+        let vertical = pairs
+            .iter()
+            .filter(|(_, f)| (f.orientation * forearm).z.abs() >= vertical_z)
+            .count()
+            * 2
+            > pairs.len();
+        Self {
+            axes: HingeAxes { forearm, hand },
+            near_nominal,
+            vertical,
+        }
+    }
+}
+
+/// The hinge's angle at every pair: the heading offset filtered forwards
+/// and smoothed backwards, flexion the turn about the forearm's axis (the
+/// contract's sign and zero where the mounting is near nominal; else zero
+/// at the trial's start, the sign unknown).
+fn hinge_series(
+    pairs: &[(SensorEstimate, ForearmAt)],
+    model: &HingeModel,
+    params: &WristParams,
+) -> AngleSeries {
+    let axes = model.axes;
+    let mut filter = HeadingFilter::default();
+    let mut last_ms = pairs.first().map_or(0.0, |(h, _)| h.own_ms);
+    let mut steps: Vec<HeadingStep> = pairs
+        .iter()
+        .map(|(h, f)| {
+            let dt_s = ((h.own_ms - last_ms) / 1000.0).abs();
+            last_ms = h.own_ms;
+            filter.update(f.orientation * axes.forearm, h.orientation * axes.hand, dt_s)
+        })
+        .collect();
+    let observed = filter.observed();
+    if observed {
+        hinge::smooth(&mut steps);
+    }
+    let first_ms = pairs.first().map_or(0.0, |(h, _)| h.own_ms);
+    let relative = |k: usize, delta: f64| {
+        let (h, f) = &pairs[k];
+        f.orientation.inverse() * DQuat::from_rotation_z(delta) * h.orientation
+    };
+    let delta_at = |k: usize| if observed { steps[k].delta_rad } else { 0.0 };
+    let (reference_forearm, reference_hand) = if model.near_nominal {
+        (
+            hinge::across_axis(axes.forearm, DVec3::X),
+            hinge::across_axis(axes.hand, DVec3::X),
+        )
+    } else {
+        let hand = hinge::across_axis(axes.hand, DVec3::X);
+        let forearm = match pairs.first() {
+            Some(_) => hinge::across_axis(axes.forearm, relative(0, delta_at(0)) * hand),
+            None => hand,
+        };
+        (forearm, hand)
+    };
+    let mut unwrap = crate::angles::Unwrapper::default();
+    let mut series = AngleSeries {
+        samples: Vec::with_capacity(pairs.len()),
+        quality: Vec::with_capacity(pairs.len()),
+        caveats: Caveats {
+            deviation_not_measured: true,
+            sign_unknown: !model.near_nominal,
+            heading_unobservable: model.vertical,
+            mounting_not_identified: false,
+        },
+    };
+    let vertical_z = libm::cos(hinge::VERTICAL_DEG.to_radians());
+    for (k, (h, f)) in pairs.iter().enumerate() {
+        let theta = hinge::angle_rad(relative(k, delta_at(k)), &axes, reference_forearm, reference_hand);
+        // The contract's flexion turns the hand about -y.
+        let flexion = unwrap.unwrap(-theta.to_degrees());
+        let variance = if observed {
+            steps[k].variance
+        } else {
+            // Never seen: the zero is the start's, and the offset wanders from there.
+            let t = (h.own_ms - first_ms).abs() / 1000.0;
+            hinge::drift_variance(t)
+        };
+        series.samples.push(AngleSample {
+            time_s: h.time_s,
+            flexion_deg: flexion,
+            deviation_deg: 0.0,
+        });
+        series.quality.push(Quality {
+            rest: h.rest && f.rest,
+            disturbance: h.disturbed || f.disturbed,
+            gap: h.gap || f.gap,
+            saturation: h.saturated || f.saturated,
+            confidence: h.confidence * f.confidence * hinge::heading_confidence(variance),
+            heading_unobserved: (f.orientation * axes.forearm).z.abs() >= vertical_z,
+        });
+    }
+    let _ = params;
+    series
 }
 
 /// The two passes blended by confidence.
@@ -158,6 +364,7 @@ fn blend(forward: &[WristSample], backward: &[WristSample]) -> AngleSeries {
     let mut series = AngleSeries {
         samples: Vec::with_capacity(forward.len()),
         quality: Vec::with_capacity(forward.len()),
+        caveats: Caveats::default(),
     };
     for (f, b) in forward.iter().zip(backward) {
         let (wf, wb) = (f.quality.confidence + 1e-6, b.quality.confidence + 1e-6);
@@ -501,4 +708,14 @@ fn merged_order(hand: &SensorSeries, forearm: &SensorSeries) -> Vec<(bool, usize
         }
     }
     order
+}
+
+/// TEMP debug.
+pub fn debug_hinge(input: &TwoSensorInput, params: &WristParams) -> (HingeFit, [f64; 3]) {
+    let calibrations = [SelfCalibration::default(); 2];
+    let forward = sensor_pass(input, params, &calibrations, Direction::Forward, None);
+    let pairs = forward.pairs();
+    let fit = fit_hinge(&pairs);
+    let model = HingeModel::of(&fit, &pairs);
+    (fit, [f64::from(u8::from(model.near_nominal)), f64::from(u8::from(model.vertical)), 0.0])
 }

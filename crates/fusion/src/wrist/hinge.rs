@@ -1,0 +1,571 @@
+//! A hinge: a joint that turns about one axis, fixed in both segments
+//! (flexion and extension alone, the most common clinical test; an elbow,
+//! a knee). Nothing here assumes a wrist or a mounting.
+//!
+//! - The axis in each sensor's frame comes from the gyroscopes alone
+//!   (Seel et al. 2012, Olsson et al. 2020): the two segments' angular
+//!   rates differ only along the axis, so their components across it have
+//!   the same length, `|w_f x j_f| = |w_h x j_h|`, at every instant, with no
+//!   orientation and no heading needed. Fitted by Gauss-Newton from a grid
+//!   of starts ([`fit_axes`]), with each axis's standard error.
+//! - The heading offset between the two sensors' 6-axis earth frames comes
+//!   from the axis itself: it is one direction in space, so `R_f j_f =
+//!   Rz(delta) R_h j_h`. Only the axis's horizontal part shows `delta`: a
+//!   scalar Kalman filter ([`HeadingFilter`]) takes each sample's reading
+//!   weighted by that part and none within [`VERTICAL_DEG`] of vertical,
+//!   where a correction can only do harm; between readings `delta` is a
+//!   random walk, so its variance says how far the angle can have drifted.
+//! - The angle is the relative rotation's turn about the axis.
+
+use super::combine::ForearmAt;
+use super::sensor::SensorEstimate;
+use alloc::vec::Vec;
+use glam::{DMat4, DQuat, DVec3, DVec4};
+
+const DEG: f64 = core::f64::consts::PI / 180.0;
+
+/// Within this angle of vertical, the axis does not show the heading, deg.
+pub const VERTICAL_DEG: f64 = 20.0;
+
+/// One instant of the pair, as the axis fit and the angle take it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HingeSample {
+    /// Forearm sensor to its 6-axis earth frame.
+    pub forearm: DQuat,
+    /// Hand sensor to its 6-axis earth frame.
+    pub hand: DQuat,
+    /// Forearm sensor's angular rate, its own frame, rad/s.
+    pub forearm_rate: DVec3,
+    /// Hand sensor's angular rate, its own frame, rad/s.
+    pub hand_rate: DVec3,
+}
+
+impl HingeSample {
+    pub fn of_pair(hand: &SensorEstimate, forearm: &ForearmAt) -> Self {
+        Self {
+            forearm: forearm.orientation,
+            hand: hand.orientation,
+            forearm_rate: forearm.rate_rad_s,
+            hand_rate: hand.rate_rad_s,
+        }
+    }
+}
+
+/// The hinge's axis in each sensor's frame (unit vectors; each sign is
+/// the fit's, see [`HingeFit`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HingeAxes {
+    pub forearm: DVec3,
+    pub hand: DVec3,
+}
+
+/// What the gyroscopes show of a hinge.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HingeFit {
+    pub axes: HingeAxes,
+    /// RMS of `|w_f x j_f| - |w_h x j_h|`, deg/s: near the gyroscopes'
+    /// noise for a hinge, near the second axis's rate for a two-axis joint.
+    pub residual_dps: f64,
+    /// RMS of the difference of the axis's tilt seen from each segment, deg.
+    pub tilt_residual_deg: f64,
+    /// RMS of the turn's rate about the axis, deg/s.
+    pub joint_rate_dps: f64,
+    /// The motion pins each axis to within [`AXIS_ERROR_DEG`] ([forearm,
+    /// hand]); not where it does not show it (a segment that never turns
+    /// across the axis).
+    pub identified: [bool; 2],
+    /// Samples fitted.
+    pub samples: usize,
+}
+
+impl HingeFit {
+    /// The hand's axis is known to [`AXIS_ERROR_DEG`] (the forearm's may not
+    /// be: a forearm that stays still does not show it, and needs not).
+    pub fn hand_identified(&self) -> bool {
+        self.identified[1]
+    }
+
+    pub fn forearm_identified(&self) -> bool {
+        self.identified[0]
+    }
+
+    /// The motion is a hinge's: the hand's axis identified and the rates
+    /// across it agree to within [`HINGE_RESIDUAL_FRACTION`] of the turn's
+    /// rate (or the gyroscopes' noise, [`HINGE_NOISE_DPS`]).
+    pub fn is_hinge(&self) -> bool {
+        self.samples >= MIN_SAMPLES
+            && self.hand_identified()
+            && self.residual_dps
+                <= HINGE_NOISE_DPS.max(HINGE_RESIDUAL_FRACTION * self.joint_rate_dps)
+            && self.tilt_residual_deg <= HINGE_TILT_DEG
+    }
+}
+
+/// How closely an identified axis is pinned, deg.
+pub const AXIS_ERROR_DEG: f64 = 2.0;
+/// A hinge's residual may reach this fraction of its rate about the axis
+/// (a two-axis wrist's second axis turns at a third of the first's or more).
+pub const HINGE_RESIDUAL_FRACTION: f64 = 0.12;
+/// ... or the gyroscopes' noise and a rig's flex, deg/s.
+pub const HINGE_NOISE_DPS: f64 = 3.0;
+/// ... and the axis's tilt seen from the two segments may differ by this, deg
+/// (each inclination's error, and the fit's).
+pub const HINGE_TILT_DEG: f64 = 3.0;
+/// Fewest moving samples that can show an axis.
+const MIN_SAMPLES: usize = 100;
+/// Samples closer in time than this share most of their error: the
+/// standard errors count one in this many as independent.
+const CORRELATED_SAMPLES: f64 = 10.0;
+/// Residuals past this are weighed down (Huber), rad/s (5 deg/s).
+const HUBER_RAD_S: f64 = 5.0 * DEG;
+/// What one unit of the tilts' residual (the cosine of the axis's angle
+/// to vertical, seen from each segment) weighs against the rates', rad/s:
+/// a degree of tilt as much as a degree per second of rate, each about
+/// its sensor's error.
+const TILT_WEIGHT_RAD_S: f64 = 1.0;
+/// Keeps the norm across the axis smooth where it is zero, rad/s.
+const SMOOTH_RAD_S: f64 = 0.5 * DEG;
+/// A sample shows an axis only while one of the sensors turns faster than this, rad/s.
+const MOVING_RAD_S: f64 = 5.0 * DEG;
+
+/// Two unit vectors at right angles to `v` and to each other.
+fn tangents(v: DVec3) -> (DVec3, DVec3) {
+    let u = v.any_orthonormal_vector();
+    (u, v.cross(u))
+}
+
+/// `|w x j|`, smoothed, and its gradient in `j`.
+fn across(w: DVec3, j: DVec3) -> (f64, DVec3) {
+    let along = w.dot(j);
+    let n = libm::sqrt((w.length_squared() - along * along).max(0.0) + SMOOTH_RAD_S * SMOOTH_RAD_S);
+    (n, w * (-along / n))
+}
+
+struct Normal {
+    jtj: DMat4,
+    jtr: DVec4,
+    cost: f64,
+    /// Sums of squares: the rates' residual (rad/s)², the tilts' (unitless).
+    squared: [f64; 2],
+}
+
+fn normal_equations(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> Normal {
+    let (t1, t2) = (tangents(j1), tangents(j2));
+    let mut out = Normal {
+        jtj: DMat4::ZERO,
+        jtr: DVec4::ZERO,
+        cost: 0.0,
+        squared: [0.0; 2],
+    };
+    let mut add = |r: f64, row: DVec4, huber: f64| {
+        let w = if r.abs() <= huber { 1.0 } else { huber / r.abs() };
+        out.jtj += DMat4::from_cols(row * row.x, row * row.y, row * row.z, row * row.w) * w;
+        out.jtr += row * (w * r);
+        out.cost += if r.abs() <= huber {
+            r * r
+        } else {
+            huber * (2.0 * r.abs() - huber)
+        };
+    };
+    let mut squared = [0.0; 2];
+    for s in samples {
+        let (nf, gf) = across(s.forearm_rate, j1);
+        let (nh, gh) = across(s.hand_rate, j2);
+        let r = nf - nh;
+        add(r, DVec4::new(gf.dot(t1.0), gf.dot(t1.1), -gh.dot(t2.0), -gh.dot(t2.1)), HUBER_RAD_S);
+        // The axis's tilt is the same seen from either segment.
+        let (uf, uh) = (s.forearm.inverse() * DVec3::Z, s.hand.inverse() * DVec3::Z);
+        let tilt = uf.dot(j1) - uh.dot(j2);
+        let w = TILT_WEIGHT_RAD_S;
+        add(
+            w * tilt,
+            DVec4::new(uf.dot(t1.0), uf.dot(t1.1), -uh.dot(t2.0), -uh.dot(t2.1)) * w,
+            HUBER_RAD_S,
+        );
+        squared[0] += r * r;
+        squared[1] += tilt * tilt;
+    }
+    out.squared = squared;
+    out
+}
+
+/// Gauss-Newton (Levenberg damped) from `(j1, j2)`, at most `iterations` steps.
+/// `free`: which of [forearm, hand] the descent may move.
+fn descend(
+    samples: &[HingeSample],
+    mut j1: DVec3,
+    mut j2: DVec3,
+    iterations: usize,
+    free: [bool; 2],
+) -> (DVec3, DVec3, f64) {
+    let mut normal = normal_equations(samples, j1, j2);
+    let mut lambda = 1e-3;
+    let mask = DVec4::new(
+        f64::from(u8::from(free[0])),
+        f64::from(u8::from(free[0])),
+        f64::from(u8::from(free[1])),
+        f64::from(u8::from(free[1])),
+    );
+    let masked = |m: DMat4| {
+        let cols = [m.x_axis, m.y_axis, m.z_axis, m.w_axis];
+        let c = |i: usize| cols[i] * mask * mask[i] + DVec4::AXES[i] * (1.0 - mask[i]);
+        DMat4::from_cols(c(0), c(1), c(2), c(3))
+    };
+    for _ in 0..iterations {
+        let damping = lambda
+            * (normal.jtj.x_axis.x + normal.jtj.y_axis.y + normal.jtj.z_axis.z + normal.jtj.w_axis.w)
+            / 4.0
+            + 1e-12;
+        let a = masked(normal.jtj) + DMat4::from_diagonal(DVec4::splat(damping));
+        if a.determinant().abs() < 1e-300 {
+            break;
+        }
+        let mut step = -(a.inverse() * (normal.jtr * mask));
+        if step.length() > 0.5 {
+            step *= 0.5 / step.length();
+        }
+        let (t1, t2) = (tangents(j1), tangents(j2));
+        let n1 = (j1 + t1.0 * step.x + t1.1 * step.y).normalize();
+        let n2 = (j2 + t2.0 * step.z + t2.1 * step.w).normalize();
+        let trial = normal_equations(samples, n1, n2);
+        if trial.cost < normal.cost {
+            (j1, j2, normal) = (n1, n2, trial);
+            lambda = (lambda * 0.3).max(1e-9);
+            if step.length() < 1e-7 {
+                break;
+            }
+        } else {
+            lambda *= 10.0;
+            if lambda > 1e6 {
+                break;
+            }
+        }
+    }
+    (j1, j2, normal.cost)
+}
+
+/// Directions for the starts: the cube's axes, face and body diagonals,
+/// one of each ± pair (a sign is no matter to the fit).
+fn start_directions() -> Vec<DVec3> {
+    let mut directions = Vec::new();
+    for x in -1i8..=1 {
+        for y in -1i8..=1 {
+            for z in -1i8..=1 {
+                if [x, y, z].into_iter().find(|&c| c != 0) == Some(1) {
+                    directions.push(DVec3::new(x as f64, y as f64, z as f64).normalize());
+                }
+            }
+        }
+    }
+    directions
+}
+
+/// Samples the quick starts use at most.
+const START_SAMPLES: usize = 800;
+
+/// The hinge's axes from the moving samples of `samples`: a short descent
+/// from every pair of start directions on a thinned set, the best carried
+/// on over all.
+pub fn fit_axes(samples: &[HingeSample]) -> HingeFit {
+    let moving: Vec<HingeSample> = samples
+        .iter()
+        .filter(|s| s.forearm_rate.length().max(s.hand_rate.length()) > MOVING_RAD_S)
+        .copied()
+        .collect();
+    let stride = moving.len().div_ceil(START_SAMPLES).max(1);
+    let thin: Vec<HingeSample> = moving.iter().step_by(stride).copied().collect();
+    let directions = start_directions();
+    let mut best = (DVec3::Y, DVec3::Y, f64::INFINITY);
+    for &j1 in &directions {
+        for j2 in directions.iter().flat_map(|&d| [d, -d]) {
+            let fit = descend(&thin, j1, j2, 4, [true, true]);
+            if fit.2 < best.2 {
+                best = fit;
+            }
+        }
+    }
+    let (j1, j2, _) = descend(&moving, best.0, best.1, 30, [true, true]);
+    let normal = normal_equations(&moving, j1, j2);
+    let n = moving.len().max(1) as f64;
+    let residual = libm::sqrt(normal.squared[0] / n);
+    let tilt_residual = libm::sqrt(normal.squared[1] / n);
+    let identified = pinned(&moving, j1, j2);
+    let joint_rate = [1.0, -1.0]
+        .map(|sign| {
+            let sum: f64 = moving
+                .iter()
+                .map(|s| {
+                    let r = s.hand_rate.dot(j2) - sign * s.forearm_rate.dot(j1);
+                    r * r
+                })
+                .sum();
+            libm::sqrt(sum / n)
+        })
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+    HingeFit {
+        axes: HingeAxes {
+            forearm: j1,
+            hand: j2,
+        },
+        residual_dps: residual / DEG,
+        tilt_residual_deg: libm::asin(tilt_residual.min(1.0)) / DEG,
+        joint_rate_dps: joint_rate / DEG,
+        identified,
+        samples: moving.len(),
+    }
+}
+
+/// Whether the motion pins each axis ([forearm, hand]): a likelihood-ratio
+/// test on the cost's profile. The axis is turned by [`AXIS_ERROR_DEG`]
+/// each way across itself, the other axis free to follow; it is pinned
+/// when every such turn costs more than noise could explain. (The cost's
+/// curvature alone misleads here: a segment turning about the axis alone
+/// makes `|w x j|` grow with the square of the turn, so its first
+/// derivatives vanish at the solution.)
+fn pinned(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> [bool; 2] {
+    let base = normal_equations(samples, j1, j2).cost;
+    // Two residuals a sample.
+    let sigma = libm::sqrt(base / (2.0 * samples.len().max(1) as f64)).max(SMOOTH_RAD_S);
+    // 10 log-likelihood units, counting one sample in CORRELATED_SAMPLES.
+    let threshold = base + 20.0 * CORRELATED_SAMPLES * sigma * sigma;
+    let turn = AXIS_ERROR_DEG * DEG;
+    let pins = |which: usize| {
+        let axis = if which == 0 { j1 } else { j2 };
+        let (u, v) = tangents(axis);
+        [u, v, (u + v).normalize(), (u - v).normalize()]
+            .into_iter()
+            .flat_map(|t| [t, -t])
+            .all(|t| {
+                let turned = (axis + t * libm::tan(turn)).normalize();
+                let cost = if which == 0 {
+                    descend(samples, turned, j2, 6, [false, true]).2
+                } else {
+                    descend(samples, j1, turned, 6, [true, false]).2
+                };
+                cost > threshold
+            })
+    };
+    [pins(0), pins(1)]
+}
+
+/// The heading offset between the two earth frames, `delta` (rad): a
+/// scalar Kalman filter, a random walk read through the axis's direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeadingFilter {
+    delta_rad: f64,
+    variance: f64,
+    observed: bool,
+}
+
+/// How fast the offset may wander, rad per sqrt(s): the two gyroscopes'
+/// residual vertical bias (0.5 deg per sqrt(s): 1.6 deg in 10 s).
+const DRIFT_RAD_PER_SQRT_S: f64 = 0.5 * DEG;
+/// One sample's reading of the offset with the axis horizontal, rad: its
+/// tilt errors and the axis's (samples 10 ms apart share most of them).
+const READING_RAD: f64 = 5.0 * DEG;
+/// Readings further than this many standard deviations are a transient
+/// (a knock, a fast swing) and are skipped.
+const GATE_SIGMAS: f64 = 5.0;
+
+impl Default for HeadingFilter {
+    fn default() -> Self {
+        Self {
+            delta_rad: 0.0,
+            variance: core::f64::consts::PI * core::f64::consts::PI,
+            observed: false,
+        }
+    }
+}
+
+/// One step of the filter, for the smoother.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeadingStep {
+    pub predicted_variance: f64,
+    pub delta_rad: f64,
+    pub variance: f64,
+}
+
+impl HeadingFilter {
+    /// The offset after a sample `dt_s` after the last, with the axis in
+    /// each earth frame (`forearm`: `R_f j_f`, `hand`: `R_h j_h`).
+    pub fn update(&mut self, forearm: DVec3, hand: DVec3, dt_s: f64) -> HeadingStep {
+        if self.observed {
+            self.variance += DRIFT_RAD_PER_SQRT_S * DRIFT_RAD_PER_SQRT_S * dt_s;
+        }
+        let predicted_variance = self.variance;
+        let horizontal = libm::hypot(forearm.x, forearm.y).min(libm::hypot(hand.x, hand.y));
+        if horizontal > libm::sin(VERTICAL_DEG * DEG) {
+            let reading = libm::atan2(forearm.y, forearm.x) - libm::atan2(hand.y, hand.x);
+            let innovation = crate::angles::wrap_180((reading - self.delta_rad) / DEG) * DEG;
+            let noise = (READING_RAD / horizontal) * (READING_RAD / horizontal);
+            let total = self.variance + noise;
+            if !self.observed || innovation * innovation <= GATE_SIGMAS * GATE_SIGMAS * total {
+                let gain = self.variance / total;
+                self.delta_rad += gain * innovation;
+                self.variance *= 1.0 - gain;
+                self.observed = true;
+            }
+        }
+        HeadingStep {
+            predicted_variance,
+            delta_rad: self.delta_rad,
+            variance: self.variance,
+        }
+    }
+
+    /// Some reading has set the offset.
+    pub fn observed(&self) -> bool {
+        self.observed
+    }
+}
+
+/// A forward filter's steps smoothed backwards (Rauch-Tung-Striebel for a
+/// random walk): each offset and variance given every reading.
+pub fn smooth(steps: &mut [HeadingStep]) {
+    for k in (0..steps.len().saturating_sub(1)).rev() {
+        let next = steps[k + 1];
+        let gain = steps[k].variance / next.predicted_variance.max(1e-300);
+        steps[k].delta_rad += gain * (next.delta_rad - steps[k].delta_rad);
+        steps[k].variance += gain * gain * (next.variance - next.predicted_variance);
+    }
+}
+
+/// The hinge's angle from a relative rotation (hand sensor to forearm
+/// sensor), rad: the turn of `reference_hand` (at right angles to the
+/// hand's axis) from `reference_forearm` (at right angles to the
+/// forearm's), about the forearm's axis.
+pub fn angle_rad(relative: DQuat, axes: &HingeAxes, reference_forearm: DVec3, reference_hand: DVec3) -> f64 {
+    let v = relative * reference_hand;
+    let v = v - axes.forearm * v.dot(axes.forearm);
+    libm::atan2(axes.forearm.dot(reference_forearm.cross(v)), reference_forearm.dot(v))
+}
+
+/// A unit vector at right angles to `axis`, nearest `hint` (any, where `hint` lies along it).
+pub fn across_axis(axis: DVec3, hint: DVec3) -> DVec3 {
+    let v = hint - axis * hint.dot(axis);
+    if v.length() < 1e-6 {
+        axis.any_orthonormal_vector()
+    } else {
+        v.normalize()
+    }
+}
+
+/// The confidence of a heading offset whose standard deviation is
+/// `sigma_rad`: 0.5 at [`CONFIDENT_HEADING_DEG`].
+pub fn heading_confidence(variance: f64) -> f64 {
+    let ratio = variance / ((CONFIDENT_HEADING_DEG * DEG) * (CONFIDENT_HEADING_DEG * DEG));
+    1.0 / (1.0 + ratio)
+}
+
+/// The variance a never-read heading offset reaches `t_s` after the zero, rad².
+pub fn drift_variance(t_s: f64) -> f64 {
+    DRIFT_RAD_PER_SQRT_S * DRIFT_RAD_PER_SQRT_S * t_s
+}
+
+/// The heading's standard deviation at which its confidence is 0.5, deg.
+pub const CONFIDENT_HEADING_DEG: f64 = 3.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A hinge about `axis_f` in the forearm (`axis_h` in the hand), the
+    /// forearm waved about other axes too.
+    fn hinge(axis_f: DVec3, mount_f: DQuat, mount_h: DQuat, forearm_moves: bool) -> Vec<HingeSample> {
+        let dt = 0.01;
+        let seg_at = |t: f64| {
+            let f = if forearm_moves {
+                DQuat::from_rotation_z(0.8 * libm::sin(0.5 * t))
+                    * DQuat::from_rotation_x(0.6 * libm::sin(0.61 * t + 1.0))
+            } else {
+                DQuat::IDENTITY
+            };
+            let h = f * DQuat::from_axis_angle(axis_f, 0.8 * libm::sin(0.9 * t) + 0.3 * libm::sin(2.3 * t));
+            (f * mount_f, h * mount_h)
+        };
+        (0..6000)
+            .map(|k| {
+                let t = k as f64 * dt;
+                let (f0, h0) = seg_at(t);
+                let (f1, h1) = seg_at(t + dt);
+                let rate = |a: DQuat, b: DQuat| {
+                    let d = a.inverse() * b;
+                    let (axis, angle) = d.to_axis_angle();
+                    axis * (angle / dt)
+                };
+                HingeSample {
+                    forearm: f0,
+                    hand: h0,
+                    forearm_rate: rate(f0, f1),
+                    hand_rate: rate(h0, h1),
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn finds_a_hinge_axis_in_any_mounting() {
+        let axis = DVec3::new(0.3, 0.9, -0.2).normalize();
+        let mount_f = DQuat::from_euler(glam::EulerRot::XYZ, 1.0, -2.0, 0.5);
+        let mount_h = DQuat::from_euler(glam::EulerRot::XYZ, -0.4, 2.5, 1.4);
+        let fit = fit_axes(&hinge(axis, mount_f, mount_h, true));
+        let in_f = mount_f.inverse() * axis;
+        let in_h = mount_h.inverse() * axis;
+        let off = |a: DVec3, b: DVec3| a.dot(b).abs().min(1.0).acos().to_degrees();
+        assert!(off(fit.axes.forearm, in_f) < 0.5, "{fit:?}");
+        assert!(off(fit.axes.hand, in_h) < 0.5, "{fit:?}");
+        assert!(fit.is_hinge() && fit.forearm_identified(), "{fit:?}");
+    }
+
+    #[test]
+    fn a_still_forearm_does_not_show_its_axis() {
+        let axis = DVec3::Y;
+        let fit = fit_axes(&hinge(axis, DQuat::IDENTITY, DQuat::from_rotation_x(0.7), false));
+        assert!(fit.is_hinge(), "{fit:?}");
+        assert!(!fit.forearm_identified(), "{fit:?}");
+        let in_h = DQuat::from_rotation_x(0.7).inverse() * axis;
+        assert!(fit.axes.hand.dot(in_h).abs() > 0.9999, "{fit:?}");
+    }
+
+    #[test]
+    fn a_second_axis_is_not_a_hinge() {
+        let dt = 0.01;
+        let samples: Vec<HingeSample> = (0..6000)
+            .map(|k| {
+                let t = k as f64 * dt;
+                let flex_rate = 0.8 * 0.9 * libm::cos(0.9 * t);
+                let dev_rate = 0.3 * 1.3 * libm::cos(1.3 * t);
+                let dev = 0.3 * libm::sin(1.3 * t);
+                // Forearm still; the hand turns about y and about its own z.
+                HingeSample {
+                    forearm: DQuat::IDENTITY,
+                    hand: DQuat::IDENTITY,
+                    forearm_rate: DVec3::ZERO,
+                    hand_rate: DQuat::from_rotation_z(-dev) * DVec3::Y * flex_rate + DVec3::Z * dev_rate,
+                }
+            })
+            .collect();
+        let fit = fit_axes(&samples);
+        assert!(!fit.is_hinge(), "{fit:?}");
+    }
+
+    #[test]
+    fn the_heading_follows_a_horizontal_axis_and_not_a_vertical_one() {
+        let truth = 0.7;
+        let hand_axis = DVec3::new(0.2, 0.97, 0.1).normalize();
+        let forearm_axis = DQuat::from_rotation_z(truth) * hand_axis;
+        let mut filter = HeadingFilter::default();
+        for _ in 0..500 {
+            filter.update(forearm_axis, hand_axis, 0.01);
+        }
+        assert!((filter.delta_rad - truth).abs() < 1e-3, "{filter:?}");
+        let mut vertical = HeadingFilter::default();
+        let up = DVec3::new(0.1, 0.0, 0.995).normalize();
+        for _ in 0..500 {
+            vertical.update(DQuat::from_rotation_z(truth) * up, up, 0.01);
+        }
+        assert!(!vertical.observed(), "{vertical:?}");
+    }
+}
+
