@@ -57,6 +57,7 @@ pub fn run(args: &Args) -> Result<()> {
     };
     leave_calibrated_sensors(&mut history, &recording, roles);
     let series = args.method.run_with_history(&input, &calibration, &history);
+    warn_caveats(&args.recording, &series);
     match &args.out {
         Some(path) => {
             let file = std::fs::File::create(path)
@@ -67,6 +68,15 @@ pub fn run(args: &Args) -> Result<()> {
         None => {
             write_csv(&series, BufWriter::new(std::io::stdout().lock())).context("standard output")
         }
+    }
+}
+
+/// One warning line on standard error for a result the method could not
+/// stand behind in full (the exit status stays 0: the angles are written).
+pub fn warn_caveats(path: &std::path::Path, series: &AngleSeries) {
+    let labels: Vec<&str> = series.caveats.sentences().map(|(label, _)| label).collect();
+    if !labels.is_empty() {
+        eprintln!("warning: {}: {}", path.display(), labels.join("; "));
     }
 }
 
@@ -84,11 +94,15 @@ pub fn write_csv(series: &AngleSeries, mut out: impl Write) -> std::io::Result<(
         writeln!(out, "time_s,flexion_deg,deviation_deg")?;
     }
     for (k, s) in series.samples.iter().enumerate() {
-        write!(
-            out,
-            "{:.3},{:.4},{:.4}",
-            s.time_s, s.flexion_deg, s.deviation_deg
-        )?;
+        if series.caveats.deviation_not_measured {
+            write!(out, "{:.3},{:.4},", s.time_s, s.flexion_deg)?;
+        } else {
+            write!(
+                out,
+                "{:.3},{:.4},{:.4}",
+                s.time_s, s.flexion_deg, s.deviation_deg
+            )?;
+        }
         if with_quality {
             let q = &series.quality[k];
             write!(

@@ -4,10 +4,21 @@ mod common;
 
 use common::{jointlab, simulate, temp_dir};
 
+/// The rows' numbers; an empty cell (a deviation not measured) is NaN.
 fn rows(csv: &str) -> Vec<Vec<f64>> {
     csv.lines()
         .skip(1)
-        .map(|l| l.split(',').map(|f| f.parse().unwrap()).collect())
+        .map(|l| {
+            l.split(',')
+                .map(|f| {
+                    if f.is_empty() {
+                        f64::NAN
+                    } else {
+                        f.parse().unwrap()
+                    }
+                })
+                .collect()
+        })
         .collect()
 }
 
@@ -56,6 +67,14 @@ fn writes_to_a_file_and_best_is_the_default() {
     ]);
     assert!(out.status.success());
     assert!(out.stdout.is_empty());
+    // The precise rig turns the arm about one axis: a hinge, said once on
+    // standard error, and no deviation written.
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.starts_with("warning: ") && stderr.contains("hinge only: deviation not measured"),
+        "{stderr}"
+    );
     let text = std::fs::read_to_string(&out_path).unwrap();
     assert_eq!(
         text.lines().next(),
@@ -63,6 +82,7 @@ fn writes_to_a_file_and_best_is_the_default() {
     );
     let rows = rows(&text);
     assert!(rows.len() > 10_000);
+    assert!(rows.iter().all(|r| r[2].is_nan()));
     // The arm rests 5 s at each set angle: most rows are at rest, none
     // saturated (the stepper turns at 30 deg/s), confidence in [0, 1].
     let share =

@@ -341,9 +341,20 @@ fn any_mounting_is_found_from_every_direction_and_a_one_axis_rig_is_refused() {
         // The flexion axis's sign is unknown with an unknown mounting: score both.
         let rmse = score_either_sign(&series.samples, &truth, 0.0).rmse_offset_free_deg;
         assert!(rmse <= 1.0, "seed {seed}: {rmse:.2}");
-        // The nominal mounting is far off here.
-        let nominal = run(&out, Method::Best, 0.0).1;
-        assert!(nominal.rmse_offset_free_deg > 10.0 * rmse);
+        // The default method finds that the contract's mounting does not
+        // fit, searches as well, and says the sign is not known.
+        let best = Method::Best.run(&input);
+        assert!(
+            best.caveats.sign_unknown && !best.caveats.mounting_not_identified,
+            "seed {seed}: {:?}",
+            best.caveats
+        );
+        let best_rmse = score_either_sign(&best.samples, &truth, 0.0).rmse_offset_free_deg;
+        assert!(best_rmse <= 1.0, "seed {seed}: best {best_rmse:.2}");
+        // The contract's mounting alone is far off here.
+        let nominal = wrist::run_with_axes(&input, &WristParams::default(), AxisSearch::None).0;
+        let nominal = score_either_sign(&nominal.samples, &truth, 0.0).rmse_offset_free_deg;
+        assert!(nominal > 10.0 * rmse, "seed {seed}: nominal {nominal:.2}");
     }
 
     // One arm static, the other turning about one axis: not identifiable.

@@ -11,7 +11,7 @@ use jointlab_fusion::evaluate::{
     first_and_last_rmse_deg, score, score_either_sign, Scores, TruthSample,
 };
 use jointlab_fusion::wrist::{self, UnitEvidence, WristParams};
-use jointlab_fusion::{Calibration, Method, Roles, TwoSensorInput};
+use jointlab_fusion::{AngleSample, AngleSeries, Calibration, Method, Roles, TwoSensorInput};
 use jointlab_protocol::recording::Recording;
 use jointlab_protocol::SensorId;
 use jointlab_sim::imu::ImuUnit;
@@ -115,8 +115,8 @@ pub fn run(args: &Args) -> Result<()> {
         .map(|i| wrist::unit_evidence(i, &WristParams::default()))
         .collect();
 
-    println!("| scenario | method | RMSE | max | offset | RMSE offset-free | plateau mean | plateau max | plateaus |");
-    println!("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+    println!("| scenario | method | RMSE | max | offset | RMSE offset-free | plateau mean | plateau max | plateaus | RMSE, confidence >= 0.8 | RMSE, confidence < 0.5 | median confidence |");
+    println!("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     for (k, (trial, input)) in trials.iter().zip(&inputs).enumerate() {
         let input = input.clone();
         // The thesis method as published: with its table calibration. Best: none.
@@ -147,6 +147,7 @@ pub fn run(args: &Args) -> Result<()> {
                 method.name().to_owned()
             };
             print_row(&trial.name, &label, &s);
+            println!("{}", by_confidence(&series, &trial.truth, sign_free));
             if args.detail {
                 for p in &s.plateaus {
                     println!("|  | plateau {:.1}-{:.1} s | set {:.2} | read {:.2} | err {:+.2} | | | | |", p.start_s, p.end_s, p.set_deg, p.reading_deg, p.reading_deg - p.set_deg);
@@ -168,6 +169,14 @@ pub fn run(args: &Args) -> Result<()> {
                     history[0].trials
                 );
                 print_row(&trial.name, &label, &s);
+                println!(
+                    "{}",
+                    by_confidence(
+                        &series,
+                        &trial.truth,
+                        method == Method::BestAnyMounting || series.caveats.sign_unknown
+                    )
+                );
             }
         }
         if let Some(python) = &args.peers {
@@ -180,6 +189,7 @@ pub fn run(args: &Args) -> Result<()> {
                     score(&peer.samples, &trial.truth, trial.min_plateau_s)
                 };
                 print_row(&trial.name, &label, &s);
+                println!("  |  |  |");
             }
         }
     }
@@ -267,7 +277,7 @@ fn print_row(name: &str, method: &str, s: &Scores) {
             format!("{v:.2}")
         }
     };
-    println!(
+    print!(
         "| {name} | {method} | {:.2} | {:.2} | {:+.2} | {:.2} | {} | {} | {} |",
         s.rmse_deg,
         s.max_error_deg,
@@ -277,6 +287,56 @@ fn print_row(name: &str, method: &str, s: &Scores) {
         plateau(s.plateau_max_error_deg()),
         s.plateaus.len()
     );
+}
+
+/// The RMSE of the samples with confidence at least 0.8 and under 0.5
+/// (the same offset and sign as the whole series' score), and the median
+/// confidence: whether the confidence predicts the error. Blank cells for
+/// a method that does not judge its samples.
+fn by_confidence(series: &AngleSeries, truth: &[TruthSample], sign_free: bool) -> String {
+    if series.quality.len() != series.samples.len() || series.quality.is_empty() {
+        return "  |  |  |".to_owned();
+    }
+    let whole = if sign_free {
+        score_either_sign(&series.samples, truth, 0.0)
+    } else {
+        score(&series.samples, truth, 0.0)
+    };
+    // The sign the whole score chose, and its offset: each subset is read as the whole is.
+    let flipped = sign_free
+        && score(&series.samples, truth, 0.0).rmse_offset_free_deg
+            > whole.rmse_offset_free_deg + 1e-9;
+    let sign = if flipped { -1.0 } else { 1.0 };
+    let subset = |keep: &dyn Fn(f64) -> bool| {
+        let samples: Vec<AngleSample> = series
+            .samples
+            .iter()
+            .zip(&series.quality)
+            .filter(|(_, q)| keep(q.confidence))
+            .map(|(s, _)| AngleSample {
+                flexion_deg: sign * s.flexion_deg
+                    - if sign_free {
+                        whole.median_offset_deg
+                    } else {
+                        0.0
+                    },
+                ..*s
+            })
+            .collect();
+        if samples.is_empty() {
+            "-".to_owned()
+        } else {
+            format!("{:.2}", score(&samples, truth, 0.0).rmse_deg)
+        }
+    };
+    let mut confidences: Vec<f64> = series.quality.iter().map(|q| q.confidence).collect();
+    confidences.sort_by(f64::total_cmp);
+    format!(
+        " {} | {} | {:.2} |",
+        subset(&|c| c >= 0.8),
+        subset(&|c| c < 0.5),
+        confidences[confidences.len() / 2]
+    )
 }
 
 /// Real recordings in `dir`, each with its truth; none when `dir` is absent.

@@ -158,7 +158,11 @@ fn normal_equations(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> Normal {
         squared: [0.0; 2],
     };
     let mut add = |r: f64, row: DVec4, huber: f64| {
-        let w = if r.abs() <= huber { 1.0 } else { huber / r.abs() };
+        let w = if r.abs() <= huber {
+            1.0
+        } else {
+            huber / r.abs()
+        };
         out.jtj += DMat4::from_cols(row * row.x, row * row.y, row * row.z, row * row.w) * w;
         out.jtr += row * (w * r);
         out.cost += if r.abs() <= huber {
@@ -172,7 +176,11 @@ fn normal_equations(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> Normal {
         let (nf, gf) = across(s.forearm_rate, j1);
         let (nh, gh) = across(s.hand_rate, j2);
         let r = nf - nh;
-        add(r, DVec4::new(gf.dot(t1.0), gf.dot(t1.1), -gh.dot(t2.0), -gh.dot(t2.1)), HUBER_RAD_S);
+        add(
+            r,
+            DVec4::new(gf.dot(t1.0), gf.dot(t1.1), -gh.dot(t2.0), -gh.dot(t2.1)),
+            HUBER_RAD_S,
+        );
         // The axis's tilt is the same seen from either segment.
         let (uf, uh) = (s.forearm.inverse() * DVec3::Z, s.hand.inverse() * DVec3::Z);
         let tilt = uf.dot(j1) - uh.dot(j2);
@@ -213,7 +221,10 @@ fn descend(
     };
     for _ in 0..iterations {
         let damping = lambda
-            * (normal.jtj.x_axis.x + normal.jtj.y_axis.y + normal.jtj.z_axis.z + normal.jtj.w_axis.w)
+            * (normal.jtj.x_axis.x
+                + normal.jtj.y_axis.y
+                + normal.jtj.z_axis.z
+                + normal.jtj.w_axis.w)
             / 4.0
             + 1e-12;
         let a = masked(normal.jtj) + DMat4::from_diagonal(DVec4::splat(damping));
@@ -290,19 +301,8 @@ pub fn fit_axes(samples: &[HingeSample]) -> HingeFit {
     let residual = libm::sqrt(normal.squared[0] / n);
     let tilt_residual = libm::sqrt(normal.squared[1] / n);
     let identified = pinned(&moving, j1, j2);
-    let joint_rate = [1.0, -1.0]
-        .map(|sign| {
-            let sum: f64 = moving
-                .iter()
-                .map(|s| {
-                    let r = s.hand_rate.dot(j2) - sign * s.forearm_rate.dot(j1);
-                    r * r
-                })
-                .sum();
-            libm::sqrt(sum / n)
-        })
-        .into_iter()
-        .fold(f64::INFINITY, f64::min);
+    let (sign, joint_rate) = relative_sign(&moving, j1, j2);
+    let j2 = j2 * sign;
     HingeFit {
         axes: HingeAxes {
             forearm: j1,
@@ -315,6 +315,46 @@ pub fn fit_axes(samples: &[HingeSample]) -> HingeFit {
         samples: moving.len(),
     }
 }
+
+/// The hand axis's sign against the forearm's (+1 or -1), and the RMS of
+/// the turn's rate about the axis with it, rad/s.
+///
+/// Where the axis tilts, its tilt seen from each segment must agree, and
+/// that settles it. Where it stays level, nothing in either sensor's
+/// readings does: a pair whose segments turn together about the level
+/// axis reads the same as one whose segments turn against each other (the
+/// two-stepper rigs' "together" and "butterfly"). The sign then is the one
+/// in which the joint turns less, and the caveat "sign unknown" stands.
+fn relative_sign(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> (f64, f64) {
+    let n = samples.len().max(1) as f64;
+    let tilt: f64 = samples
+        .iter()
+        .map(|s| (s.forearm.inverse() * DVec3::Z).dot(j1) * (s.hand.inverse() * DVec3::Z).dot(j2))
+        .sum::<f64>()
+        / n;
+    let rms = |sign: f64| {
+        let sum: f64 = samples
+            .iter()
+            .map(|s| {
+                let r = sign * s.hand_rate.dot(j2) - s.forearm_rate.dot(j1);
+                r * r
+            })
+            .sum();
+        libm::sqrt(sum / n)
+    };
+    let sign = if tilt.abs() >= LEVEL_TILT {
+        tilt.signum()
+    } else if rms(1.0) <= rms(-1.0) {
+        1.0
+    } else {
+        -1.0
+    };
+    (sign, rms(sign))
+}
+
+/// The mean product of the axis's vertical parts in the two frames under
+/// which it counts as level (10 deg from horizontal: sin² 10 deg).
+const LEVEL_TILT: f64 = 0.03;
 
 /// Whether the motion pins each axis ([forearm, hand]): a likelihood-ratio
 /// test on the cost's profile. The axis is turned by [`AXIS_ERROR_DEG`]
@@ -431,14 +471,13 @@ pub fn smooth(steps: &mut [HeadingStep]) {
     }
 }
 
-/// The hinge's angle from a relative rotation (hand sensor to forearm
-/// sensor), rad: the turn of `reference_hand` (at right angles to the
-/// hand's axis) from `reference_forearm` (at right angles to the
-/// forearm's), about the forearm's axis.
-pub fn angle_rad(relative: DQuat, axes: &HingeAxes, reference_forearm: DVec3, reference_hand: DVec3) -> f64 {
-    let v = relative * reference_hand;
-    let v = v - axes.forearm * v.dot(axes.forearm);
-    libm::atan2(axes.forearm.dot(reference_forearm.cross(v)), reference_forearm.dot(v))
+/// The turn of `rotation` about `axis` (the twist of its swing-twist
+/// decomposition), rad, in (-pi, pi]. An error of `e` in the axis changes
+/// it by the order of `e²` only.
+pub fn twist_rad(rotation: DQuat, axis: DVec3) -> f64 {
+    let along = DVec3::new(rotation.x, rotation.y, rotation.z).dot(axis);
+    let turn = 2.0 * libm::atan2(along, rotation.w);
+    crate::angles::wrap_180(turn.to_degrees()).to_radians()
 }
 
 /// A unit vector at right angles to `axis`, nearest `hint` (any, where `hint` lies along it).
@@ -472,7 +511,12 @@ mod tests {
 
     /// A hinge about `axis_f` in the forearm (`axis_h` in the hand), the
     /// forearm waved about other axes too.
-    fn hinge(axis_f: DVec3, mount_f: DQuat, mount_h: DQuat, forearm_moves: bool) -> Vec<HingeSample> {
+    fn hinge(
+        axis_f: DVec3,
+        mount_f: DQuat,
+        mount_h: DQuat,
+        forearm_moves: bool,
+    ) -> Vec<HingeSample> {
         let dt = 0.01;
         let seg_at = |t: f64| {
             let f = if forearm_moves {
@@ -481,7 +525,10 @@ mod tests {
             } else {
                 DQuat::IDENTITY
             };
-            let h = f * DQuat::from_axis_angle(axis_f, 0.8 * libm::sin(0.9 * t) + 0.3 * libm::sin(2.3 * t));
+            let h = f * DQuat::from_axis_angle(
+                axis_f,
+                0.8 * libm::sin(0.9 * t) + 0.3 * libm::sin(2.3 * t),
+            );
             (f * mount_f, h * mount_h)
         };
         (0..6000)
@@ -521,7 +568,12 @@ mod tests {
     #[test]
     fn a_still_forearm_does_not_show_its_axis() {
         let axis = DVec3::Y;
-        let fit = fit_axes(&hinge(axis, DQuat::IDENTITY, DQuat::from_rotation_x(0.7), false));
+        let fit = fit_axes(&hinge(
+            axis,
+            DQuat::IDENTITY,
+            DQuat::from_rotation_x(0.7),
+            false,
+        ));
         assert!(fit.is_hinge(), "{fit:?}");
         assert!(!fit.forearm_identified(), "{fit:?}");
         let in_h = DQuat::from_rotation_x(0.7).inverse() * axis;
@@ -542,7 +594,8 @@ mod tests {
                     forearm: DQuat::IDENTITY,
                     hand: DQuat::IDENTITY,
                     forearm_rate: DVec3::ZERO,
-                    hand_rate: DQuat::from_rotation_z(-dev) * DVec3::Y * flex_rate + DVec3::Z * dev_rate,
+                    hand_rate: DQuat::from_rotation_z(-dev) * DVec3::Y * flex_rate
+                        + DVec3::Z * dev_rate,
                 }
             })
             .collect();
@@ -568,4 +621,3 @@ mod tests {
         assert!(!vertical.observed(), "{vertical:?}");
     }
 }
-

@@ -19,6 +19,7 @@
 
 use super::axes::{self, AxisEstimate, AxisParams, AxisSample};
 use super::combine::{Combiner, ForearmAt};
+use super::hinge::{self, HeadingFilter, HeadingStep, HingeAxes, HingeFit, HingeSample};
 use super::mounting::Mounting;
 use super::selfcal::{SelfCalibration, UnitEvidence};
 use super::sensor::{SensorEstimate, SensorTracker};
@@ -26,7 +27,6 @@ use super::stream::{WristSample, WristStream};
 use super::WristParams;
 use crate::angles::wrap_180;
 use crate::input::{SensorSeries, StreamSample, TwoSensorInput};
-use super::hinge::{self, HeadingFilter, HeadingStep, HingeAxes, HingeFit, HingeSample};
 use crate::output::{AngleSample, AngleSeries, Caveats, Quality};
 use alloc::vec::Vec;
 use glam::{DQuat, DVec3};
@@ -141,7 +141,7 @@ pub fn run_with_history(
     if search != AxisSearch::None && hinge.is_hinge() {
         let model = HingeModel::of(&hinge, &forward_pairs);
         if model.vertical || !model.near_nominal {
-            return (hinge_series(&forward_pairs, &model, params), None);
+            return (hinge_series(&forward_pairs, &backward_pairs, &model), None);
         }
     }
     let mut caveats = Caveats {
@@ -154,7 +154,13 @@ pub fn run_with_history(
             let nominal = refine_axes(&forward_pairs, params, Mounting::NOMINAL);
             // The contract's mounting fits when the fit from it converged on
             // a universal joint, whether or not the motion pinned its axes.
-            let fits = nominal.identified || nominal.residual_deg <= AxisParams::default().max_residual_deg;
+            let near = |axis: DVec3, nominal: DVec3| {
+                axis.dot(nominal).abs() >= libm::cos(NOMINAL_WITHIN_DEG.to_radians())
+            };
+            let fits = (nominal.identified
+                || nominal.residual_deg <= AxisParams::default().max_residual_deg)
+                && near(nominal.mounting.flexion_axis(), DVec3::Y)
+                && near(nominal.mounting.deviation_axis(), DVec3::Z);
             if fits || hinge.is_hinge() {
                 Some(nominal)
             } else {
@@ -171,7 +177,8 @@ pub fn run_with_history(
         .map_or(Mounting::NOMINAL, |f| f.mounting);
     // A mounting found from every direction leaves the first pair's
     // heading guess (no offset) far off: each pass starts primed instead.
-    let primed = fit.is_some_and(|f| f.identified) && (search == AxisSearch::Any || caveats.sign_unknown);
+    let primed =
+        fit.is_some_and(|f| f.identified) && (search == AxisSearch::Any || caveats.sign_unknown);
     let forward = combine_all(&forward_pairs, params, mounting, primed);
     let mut backward = combine_all(&backward_pairs, params, mounting, primed);
     backward.reverse();
@@ -238,28 +245,15 @@ impl HingeModel {
                 .sum();
             sum.try_normalize().unwrap_or(DVec3::Y)
         };
-        // The contract's flexion axis is y in both frames: point both axes
-        // its way when they lie near it, so that its sign applies.
+        // The contract's flexion axis is y in both frames: point the pair
+        // its way, so that the contract's sign applies where both lie near it.
         let mut forearm = forearm;
         if forearm.y < 0.0 {
             forearm = -forearm;
-        }
-        if hand.y < 0.0 {
             hand = -hand;
         }
         let within = |v: DVec3| v.y >= libm::cos(NOMINAL_WITHIN_DEG.to_radians());
         let near_nominal = within(hand) && within(forearm);
-        // Where neither lies near y, the two signs must agree with each
-        // other: the axis's vertical part is the same in both earth frames.
-        if !near_nominal {
-            let agreement: f64 = pairs
-                .iter()
-                .map(|(h, f)| (f.orientation * forearm).z * (h.orientation * hand).z)
-                .sum();
-            if agreement < 0.0 {
-                hand = -hand;
-            }
-        }
         let vertical_z = libm::cos(hinge::VERTICAL_DEG.to_radians());
         let vertical = pairs
             .iter()
@@ -275,15 +269,54 @@ impl HingeModel {
     }
 }
 
-/// The hinge's angle at every pair: the heading offset filtered forwards
-/// and smoothed backwards, flexion the turn about the forearm's axis (the
-/// contract's sign and zero where the mounting is near nominal; else zero
-/// at the trial's start, the sign unknown).
+/// The hinge's angle at every hand sample: each pass's own, blended by
+/// confidence as the two-axis model's are ([`blend`]).
 fn hinge_series(
+    forward: &[(SensorEstimate, ForearmAt)],
+    backward: &[(SensorEstimate, ForearmAt)],
+    model: &HingeModel,
+) -> AngleSeries {
+    let forward_pass = hinge_pass(forward, model, None);
+    let reference = forward_pass.reference;
+    let mut backward_pass = hinge_pass(backward, model, Some(reference)).samples;
+    backward_pass.reverse();
+    let mut series = blend(&forward_pass.samples, &backward_pass);
+    if !model.near_nominal {
+        // Zero at the trial's start.
+        let zero = series.samples.first().map_or(0.0, |s| s.flexion_deg);
+        for s in &mut series.samples {
+            s.flexion_deg -= zero;
+        }
+    }
+    for s in &mut series.samples {
+        s.deviation_deg = 0.0;
+    }
+    series.caveats = Caveats {
+        deviation_not_measured: true,
+        sign_unknown: !model.near_nominal,
+        heading_unobservable: model.vertical,
+        mounting_not_identified: false,
+    };
+    series
+}
+
+struct HingePass {
+    samples: Vec<WristSample>,
+    /// The relative rotation (hand sensor to forearm sensor) the angle is
+    /// measured from.
+    reference: DQuat,
+}
+
+/// One pass's hinge angles: the heading offset filtered forwards and
+/// smoothed backwards, flexion the turn about the forearm's axis of the
+/// relative rotation since `reference` (the contract's zero, no turn,
+/// where the mounting is near nominal; else the pass's most confident
+/// pair near the start, or the one given).
+fn hinge_pass(
     pairs: &[(SensorEstimate, ForearmAt)],
     model: &HingeModel,
-    params: &WristParams,
-) -> AngleSeries {
+    reference: Option<DQuat>,
+) -> HingePass {
     let axes = model.axes;
     let mut filter = HeadingFilter::default();
     let mut last_ms = pairs.first().map_or(0.0, |(h, _)| h.own_ms);
@@ -292,7 +325,11 @@ fn hinge_series(
         .map(|(h, f)| {
             let dt_s = ((h.own_ms - last_ms) / 1000.0).abs();
             last_ms = h.own_ms;
-            filter.update(f.orientation * axes.forearm, h.orientation * axes.hand, dt_s)
+            filter.update(
+                f.orientation * axes.forearm,
+                h.orientation * axes.hand,
+                dt_s,
+            )
         })
         .collect();
     let observed = filter.observed();
@@ -300,64 +337,69 @@ fn hinge_series(
         hinge::smooth(&mut steps);
     }
     let first_ms = pairs.first().map_or(0.0, |(h, _)| h.own_ms);
-    let relative = |k: usize, delta: f64| {
-        let (h, f) = &pairs[k];
-        f.orientation.inverse() * DQuat::from_rotation_z(delta) * h.orientation
-    };
     let delta_at = |k: usize| if observed { steps[k].delta_rad } else { 0.0 };
-    let (reference_forearm, reference_hand) = if model.near_nominal {
-        (
-            hinge::across_axis(axes.forearm, DVec3::X),
-            hinge::across_axis(axes.hand, DVec3::X),
-        )
-    } else {
-        let hand = hinge::across_axis(axes.hand, DVec3::X);
-        let forearm = match pairs.first() {
-            Some(_) => hinge::across_axis(axes.forearm, relative(0, delta_at(0)) * hand),
-            None => hand,
-        };
-        (forearm, hand)
+    let relative = |k: usize| {
+        let (h, f) = &pairs[k];
+        f.orientation.inverse() * DQuat::from_rotation_z(delta_at(k)) * h.orientation
     };
-    let mut unwrap = crate::angles::Unwrapper::default();
-    let mut series = AngleSeries {
-        samples: Vec::with_capacity(pairs.len()),
-        quality: Vec::with_capacity(pairs.len()),
-        caveats: Caveats {
-            deviation_not_measured: true,
-            sign_unknown: !model.near_nominal,
-            heading_unobservable: model.vertical,
-            mounting_not_identified: false,
-        },
-    };
-    let vertical_z = libm::cos(hinge::VERTICAL_DEG.to_radians());
-    for (k, (h, f)) in pairs.iter().enumerate() {
-        let theta = hinge::angle_rad(relative(k, delta_at(k)), &axes, reference_forearm, reference_hand);
-        // The contract's flexion turns the hand about -y.
-        let flexion = unwrap.unwrap(-theta.to_degrees());
-        let variance = if observed {
+    let variance_at = |k: usize| {
+        if observed {
             steps[k].variance
         } else {
             // Never seen: the zero is the start's, and the offset wanders from there.
-            let t = (h.own_ms - first_ms).abs() / 1000.0;
-            hinge::drift_variance(t)
-        };
-        series.samples.push(AngleSample {
-            time_s: h.time_s,
-            flexion_deg: flexion,
-            deviation_deg: 0.0,
-        });
-        series.quality.push(Quality {
-            rest: h.rest && f.rest,
-            disturbance: h.disturbed || f.disturbed,
-            gap: h.gap || f.gap,
-            saturation: h.saturated || f.saturated,
-            confidence: h.confidence * f.confidence * hinge::heading_confidence(variance),
-            heading_unobserved: (f.orientation * axes.forearm).z.abs() >= vertical_z,
-        });
-    }
-    let _ = params;
-    series
+            hinge::drift_variance((pairs[k].0.own_ms - first_ms).abs() / 1000.0)
+        }
+    };
+    let reference = reference.unwrap_or_else(|| {
+        if model.near_nominal {
+            DQuat::IDENTITY
+        } else {
+            let span = pairs
+                .iter()
+                .take_while(|(h, _)| (h.own_ms - first_ms).abs() <= REFERENCE_WITHIN_S * 1000.0)
+                .count();
+            let confidence = |k: usize| {
+                let (h, f) = &pairs[k];
+                h.confidence * f.confidence * hinge::heading_confidence(variance_at(k))
+            };
+            (0..span)
+                .max_by(|&a, &b| confidence(a).total_cmp(&confidence(b)))
+                .map_or(DQuat::IDENTITY, relative)
+        }
+    });
+    let vertical_z = libm::cos(hinge::VERTICAL_DEG.to_radians());
+    let mut unwrap = crate::angles::Unwrapper::default();
+    let samples = pairs
+        .iter()
+        .enumerate()
+        .map(|(k, (h, f))| {
+            let theta = hinge::twist_rad(relative(k) * reference.inverse(), axes.forearm);
+            WristSample {
+                angle: AngleSample {
+                    time_s: h.time_s,
+                    // The contract's flexion turns the hand about -y.
+                    flexion_deg: unwrap.unwrap(-theta.to_degrees()),
+                    deviation_deg: 0.0,
+                },
+                quality: Quality {
+                    rest: h.rest && f.rest,
+                    disturbance: h.disturbed || f.disturbed,
+                    gap: h.gap || f.gap,
+                    saturation: h.saturated || f.saturated,
+                    confidence: h.confidence
+                        * f.confidence
+                        * hinge::heading_confidence(variance_at(k)),
+                    heading_unobserved: (f.orientation * axes.forearm).z.abs() >= vertical_z,
+                },
+            }
+        })
+        .collect();
+    HingePass { samples, reference }
 }
+
+/// The reference pose of an unknown mounting is the most confident pair
+/// within this of a pass's start, s.
+const REFERENCE_WITHIN_S: f64 = 10.0;
 
 /// The two passes blended by confidence.
 fn blend(forward: &[WristSample], backward: &[WristSample]) -> AngleSeries {
@@ -708,14 +750,4 @@ fn merged_order(hand: &SensorSeries, forearm: &SensorSeries) -> Vec<(bool, usize
         }
     }
     order
-}
-
-/// TEMP debug.
-pub fn debug_hinge(input: &TwoSensorInput, params: &WristParams) -> (HingeFit, [f64; 3]) {
-    let calibrations = [SelfCalibration::default(); 2];
-    let forward = sensor_pass(input, params, &calibrations, Direction::Forward, None);
-    let pairs = forward.pairs();
-    let fit = fit_hinge(&pairs);
-    let model = HingeModel::of(&fit, &pairs);
-    (fit, [f64::from(u8::from(model.near_nominal)), f64::from(u8::from(model.vertical)), 0.0])
 }

@@ -30,13 +30,22 @@ pub fn processed_csv(
     );
     let _ = writeln!(out, "# convention={CONVENTION}");
     let _ = writeln!(out, "# units={UNITS}");
+    // What the method could not tell, one line each; an empty deviation
+    // cell is a deviation not measured.
+    for (_, sentence) in series.caveats.sentences() {
+        let _ = writeln!(out, "# caveat={sentence}");
+    }
     out.push_str("time_s,flexion_deg,deviation_deg\n");
     for s in &series.samples {
-        let _ = writeln!(
-            out,
-            "{:.3},{:.4},{:.4}",
-            s.time_s, s.flexion_deg, s.deviation_deg
-        );
+        if series.caveats.deviation_not_measured {
+            let _ = writeln!(out, "{:.3},{:.4},", s.time_s, s.flexion_deg);
+        } else {
+            let _ = writeln!(
+                out,
+                "{:.3},{:.4},{:.4}",
+                s.time_s, s.flexion_deg, s.deviation_deg
+            );
+        }
     }
     out
 }

@@ -44,6 +44,10 @@ pub fn workbook(
         sheet.write_string(1, 0, format!("method {method_name}"))?;
         sheet.write_string(2, 0, CONVENTION)?;
         sheet.write_string(3, 0, UNITS)?;
+        let caveats: Vec<&str> = series.caveats.sentences().map(|(_, s)| s).collect();
+        if !caveats.is_empty() {
+            sheet.write_string(4, 0, caveats.join(" / "))?;
+        }
         for (col, name) in ["time_s", "flexion_deg", "deviation_deg"]
             .iter()
             .enumerate()
@@ -54,7 +58,9 @@ pub fn workbook(
             let row = k as u32 + 6;
             sheet.write_number(row, 0, s.time_s)?;
             sheet.write_number(row, 1, s.flexion_deg)?;
-            sheet.write_number(row, 2, s.deviation_deg)?;
+            if !series.caveats.deviation_not_measured {
+                sheet.write_number(row, 2, s.deviation_deg)?;
+            }
         }
     }
     book.save_to_buffer()
