@@ -17,9 +17,10 @@
 //! | [`mounting`] | how each sensor sits on its segment (nominal: as the contract mounts them) |
 //! | [`combine`] | a pair of sensor estimates to the output sample |
 //! | [`axes`] | the joint's axes from the motion itself (automatic axis calibration) |
+//! | [`hinge`] | a one-axis joint: its axis in each sensor from the gyroscopes and the axis's tilt, the heading from the axis, the angle about it |
 //! | [`refit`] | the same, causal: refitted as a live stream goes |
 //! | [`stream`] | the causal form (the live view's) |
-//! | [`offline`] | the whole-trial form: forward and backward passes blended |
+//! | [`offline`] | the whole-trial form: forward and backward passes blended; the joint model (hinge, two-axis wrist, any mounting) chosen from the data |
 
 pub mod axes;
 pub mod combine;
