@@ -64,6 +64,9 @@ pub static SCENARIOS: &[Scenario] = &[
     Scenario { name: "free-wrist-misplaced", description: "free-wrist with both sensors misplaced by up to 15 deg", build: |seed| free_wrist(seed, FreeWrist::MISPLACED) },
     Scenario { name: "free-wrist-poor-moving", description: "free-wrist with poor units, misplaced sensors, and no still start", build: |seed| free_wrist(seed, FreeWrist::POOR_MOVING) },
     Scenario { name: "free-wrist-unknown-mounting", description: "free-wrist with each sensor strapped on in any orientation (for the automatic axis calibration)", build: |seed| free_wrist(seed, FreeWrist::UNKNOWN_MOUNTING) },
+    Scenario { name: "hinge-any-mounting", description: "flexion and extension alone (a hinge), the arm moving too, each sensor strapped on in any orientation: the hinge model, its sign unknown", build: hinge_any_mounting },
+    Scenario { name: "hinge-vertical", description: "forearm thumb-up on a table, the wrist flexing in the horizontal plane: the flexion axis along gravity, where no heading is seen", build: hinge_vertical },
+    Scenario { name: "pendulum-90hz", description: "a pendulum-like fast hinge (swings up to 370 deg/s), sampled at 90 Hz, sensors strapped on in any orientation", build: pendulum_90hz },
     Scenario { name: "table-calibration", description: "both sensors flat on a table for 20 s: the thesis's E_table for the units of this seed", build: table_calibration },
     Scenario { name: "six-face", description: "the hand sensor placed on each of its six faces for 6 s; forearm sensor static", build: six_face },
     Scenario { name: "session-60min", description: "a 60-minute session of moderate wrist activity with rests, typical units", build: session_60min },
@@ -488,6 +491,141 @@ fn free_wrist(seed: u64, kind: FreeWrist) -> Setup {
         },
         motion: boxed(duration, poses),
         sensors: sensors(seed, hand, forearm, imu),
+        garbage_at_connect: true,
+    }
+}
+
+/// Flexion and extension alone, as a clinician's first test: sums of
+/// sinusoids up to 60 deg, the whole arm moving about elbow and shoulder.
+fn flexion_only(rng: &mut SimRng) -> impl Fn(f64) -> BodyPoses + Send + Sync + 'static {
+    let mut phase = || rng.uniform(0.0, std::f64::consts::TAU);
+    let flex = Wobble {
+        terms: vec![
+            (40.0, 0.29, phase()),
+            (15.0, 0.61, phase()),
+            (5.0, 1.3, phase()),
+        ],
+    };
+    let pitch = Wobble {
+        terms: vec![(25.0, 0.09, phase()), (10.0, 0.23, phase())],
+    };
+    let yaw = Wobble {
+        terms: vec![(30.0, 0.07, phase()), (10.0, 0.17, phase())],
+    };
+    let pron = Wobble {
+        terms: vec![(35.0, 0.11, phase())],
+    };
+    move |t| {
+        let on = crate::motion::smooth_step((t - STILL_START_S) / 2.0);
+        let forearm = forearm_pose(
+            on * yaw.at(t),
+            on * pitch.at(t) - 10.0 * on,
+            on * pron.at(t),
+            DVec3::new(0.3, 0.0, 1.0),
+        );
+        BodyPoses {
+            forearm,
+            hand: Pose {
+                rotation: forearm.rotation * flexion(on * flex.at(t)),
+                position_m: forearm.position_m,
+            },
+        }
+    }
+}
+
+fn hinge_any_mounting(seed: u64) -> Setup {
+    let duration = 90.0;
+    let mut rng = SimRng::new(seed, 2);
+    let poses = flexion_only(&mut rng);
+    let (mut hand, mut forearm) = wrist_mounts();
+    hand.rotation = any_orientation(&mut rng);
+    forearm.rotation = any_orientation(&mut rng);
+    Setup {
+        name: "hinge-any-mounting",
+        motion: boxed(duration, poses),
+        sensors: typical_sensors(seed, hand, forearm),
+        garbage_at_connect: true,
+    }
+}
+
+fn hinge_vertical(seed: u64) -> Setup {
+    let duration = 120.0;
+    let mut rng = SimRng::new(seed, 2);
+    let mut phase = || rng.uniform(0.0, std::f64::consts::TAU);
+    let flex = Wobble {
+        terms: vec![(35.0, 0.23, phase()), (15.0, 0.47, phase())],
+    };
+    // Thumb up: the forearm turned a quarter turn about its long axis, so
+    // its flexion axis (y) points up; it rests on the table.
+    let forearm = Pose {
+        rotation: DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2),
+        position_m: DVec3::new(0.3, 0.0, 0.8),
+    };
+    let motion = boxed(duration, move |t| {
+        let on = crate::motion::smooth_step((t - STILL_START_S) / 2.0);
+        BodyPoses {
+            forearm,
+            hand: Pose {
+                rotation: forearm.rotation * flexion(on * flex.at(t)),
+                position_m: forearm.position_m,
+            },
+        }
+    });
+    let (hand, forearm_mount) = wrist_mounts();
+    Setup {
+        name: "hinge-vertical",
+        motion,
+        sensors: typical_sensors(seed, hand, forearm_mount),
+        garbage_at_connect: true,
+    }
+}
+
+fn pendulum_90hz(seed: u64) -> Setup {
+    let duration = 60.0;
+    let mut rng = SimRng::new(seed, 2);
+    // A free swing's angle: 60 deg at about 1 Hz peaks near 370 deg/s,
+    // decaying and kicked again every 15 s.
+    let kick_phase = rng.uniform(0.0, std::f64::consts::TAU);
+    let angle = move |t: f64| {
+        let since = (t - STILL_START_S).max(0.0);
+        let cycle = since % 15.0;
+        let amplitude = if t < STILL_START_S {
+            0.0
+        } else {
+            60.0 * (-cycle / 12.0).exp()
+        };
+        amplitude
+            * (std::f64::consts::TAU * 0.98 * since + kick_phase).sin()
+            * crate::motion::smooth_step(since / 0.5)
+    };
+    // The pivot's frame is tilted and turned slowly, as a lab's rig stands.
+    let frame = DQuat::from_rotation_z(0.4) * DQuat::from_rotation_x(0.2);
+    let motion = boxed(duration, move |t| BodyPoses {
+        forearm: Pose {
+            rotation: frame,
+            position_m: DVec3::new(0.0, 0.0, 1.0),
+        },
+        hand: Pose {
+            rotation: frame * flexion(angle(t)),
+            position_m: DVec3::new(0.0, 0.0, 1.0),
+        },
+    });
+    let (mut hand, mut forearm) = (
+        at(DVec3::new(0.25, 0.0, 0.0)),
+        at(DVec3::new(-0.05, 0.0, 0.02)),
+    );
+    hand.rotation = any_orientation(&mut rng);
+    forearm.rotation = any_orientation(&mut rng);
+    let mut sensors = typical_sensors(seed, hand, forearm);
+    for s in &mut sensors {
+        s.clock.period_ms = 1000.0 / 90.0;
+        // A ±500 deg/s range: the swing's peaks do not clip.
+        s.imu.scale.gyro_lsb_per_dps = 65.5;
+    }
+    Setup {
+        name: "pendulum-90hz",
+        motion,
+        sensors,
         garbage_at_connect: true,
     }
 }
