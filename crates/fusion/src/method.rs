@@ -83,12 +83,7 @@ impl Method {
                 } else if self == Method::BestAnyMounting {
                     wrist::run_with_history(input, &params, AxisSearch::Any, history).0
                 } else {
-                    let out = wrist::run_streaming_with_history(input, &params, history);
-                    AngleSeries {
-                        samples: out.iter().map(|w| w.angle).collect(),
-                        quality: out.iter().map(|w| w.quality).collect(),
-                        caveats: Default::default(),
-                    }
+                    wrist::run_streaming_with_history(input, &params, history)
                 };
                 for s in &mut series.samples {
                     s.flexion_deg -= calibration.table_offset_deg + calibration.zero_offset_deg;

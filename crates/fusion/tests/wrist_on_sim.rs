@@ -391,3 +391,83 @@ fn each_sensors_own_angle_comes_for_every_sample_and_agrees_with_the_thesis_at_r
         assert!(median < 1.0, "median difference {median:.2} deg");
     }
 }
+
+/// The samples of `series` whose confidence is at least `min`.
+fn confident(series: &AngleSeries, min: f64) -> Vec<jointlab_fusion::AngleSample> {
+    series
+        .samples
+        .iter()
+        .zip(&series.quality)
+        .filter(|(_, q)| q.confidence >= min)
+        .map(|(s, _)| *s)
+        .collect()
+}
+
+/// Flexion alone, the sensors strapped on anyhow: the hinge model, within
+/// the 1 deg sign and offset aside, and its caveats said; the live
+/// form reaches it too once it has seen the motion, and holds its numbers'
+/// confidence low until then.
+#[test]
+fn a_hinge_in_any_mounting_is_read_offline_and_live() {
+    let out = simulate("hinge-any-mounting", |_| {});
+    let truth = truth_of(&out);
+    let roles = Roles::resolve(&out.recording, None, None).unwrap();
+    let input = TwoSensorInput::from_recording(&out.recording, roles);
+    let best = Method::Best.run(&input);
+    assert!(
+        best.caveats.deviation_not_measured && best.caveats.sign_unknown,
+        "{:?}",
+        best.caveats
+    );
+    let rmse = score_either_sign(&best.samples, &truth, 0.0).rmse_offset_free_deg;
+    assert!(rmse <= 1.0, "offline {rmse:.2}");
+    let live = Method::BestStreaming.run(&input);
+    assert!(live.caveats.sign_unknown, "{:?}", live.caveats);
+    let sure = confident(&live, 0.8);
+    assert!(
+        sure.len() * 2 > live.samples.len(),
+        "{} of {}",
+        sure.len(),
+        live.samples.len()
+    );
+    let rmse = score_either_sign(&sure, &truth, 0.0).rmse_offset_free_deg;
+    assert!(rmse <= 1.5, "live, confidence >= 0.8: {rmse:.2}");
+}
+
+/// The flexion axis along gravity: the heading cannot be seen, and the
+/// method says so; the gyroscopes alone stay within 1.5 deg (offset aside)
+/// over two minutes. A fast pendulum at 90 Hz is a hinge too.
+#[test]
+fn a_vertical_hinge_is_flagged_and_a_fast_pendulum_is_a_hinge() {
+    let out = simulate("hinge-vertical", |_| {});
+    let (series, scores) = run(&out, Method::Best, 0.0);
+    assert!(series.caveats.heading_unobservable, "{:?}", series.caveats);
+    assert!(
+        scores.rmse_offset_free_deg <= 1.5,
+        "{:.2}",
+        scores.rmse_offset_free_deg
+    );
+
+    let out = simulate("pendulum-90hz", |_| {});
+    let roles = Roles::resolve(&out.recording, None, None).unwrap();
+    let input = TwoSensorInput::from_recording(&out.recording, roles);
+    let best = Method::Best.run(&input);
+    assert!(best.caveats.deviation_not_measured, "{:?}", best.caveats);
+    let rmse = score_either_sign(&best.samples, &truth_of(&out), 0.0).rmse_offset_free_deg;
+    assert!(rmse <= 3.0, "{rmse:.2}");
+}
+
+/// Both axes turning but the sensors strapped on anyhow: the live form,
+/// which keeps the two-axis model, says the mounting is not identified and
+/// holds its confidence under 0.5.
+#[test]
+fn the_live_form_says_when_the_contracts_mounting_does_not_fit() {
+    let out = simulate("free-wrist-unknown-mounting", |_| {});
+    let roles = Roles::resolve(&out.recording, None, None).unwrap();
+    let input = TwoSensorInput::from_recording(&out.recording, roles);
+    let live = Method::BestStreaming.run(&input);
+    assert!(live.caveats.mounting_not_identified, "{:?}", live.caveats);
+    let mut confidence: Vec<f64> = live.quality.iter().map(|q| q.confidence).collect();
+    confidence.sort_by(f64::total_cmp);
+    assert!(confidence[confidence.len() / 2] < 0.5);
+}

@@ -75,6 +75,15 @@ impl Vqf {
         self.state.acc_lp.retune(output, &self.coefficients.acc_lp);
     }
 
+    /// Stops (or resumes) the bias estimate during motion from the next
+    /// sample on; the estimate at rest goes on. An extension of the
+    /// reference: a caller that learns the motion cannot show the bias
+    /// along some axis (a turn about the vertical) keeps the motion's
+    /// noise out of it.
+    pub fn set_motion_bias_est_enabled(&mut self, enabled: bool) {
+        self.params.motion_bias_est_enabled = enabled;
+    }
+
     pub fn params(&self) -> &VqfParams {
         &self.params
     }

@@ -20,7 +20,7 @@
 use super::combine::ForearmAt;
 use super::sensor::SensorEstimate;
 use alloc::vec::Vec;
-use glam::{DMat4, DQuat, DVec3, DVec4};
+use glam::{DMat4, DQuat, DVec2, DVec3, DVec4};
 
 const DEG: f64 = core::f64::consts::PI / 180.0;
 
@@ -30,6 +30,8 @@ pub const VERTICAL_DEG: f64 = 20.0;
 /// One instant of the pair, as the axis fit and the angle take it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HingeSample {
+    /// The hand sample's own time, s.
+    pub time_s: f64,
     /// Forearm sensor to its 6-axis earth frame.
     pub forearm: DQuat,
     /// Hand sensor to its 6-axis earth frame.
@@ -38,15 +40,20 @@ pub struct HingeSample {
     pub forearm_rate: DVec3,
     /// Hand sensor's angular rate, its own frame, rad/s.
     pub hand_rate: DVec3,
+    /// Both accelerometers read gravity alone (neither disturbed): the
+    /// sensors' tilts are to be believed here.
+    pub tilts_trusted: bool,
 }
 
 impl HingeSample {
     pub fn of_pair(hand: &SensorEstimate, forearm: &ForearmAt) -> Self {
         Self {
+            time_s: hand.own_ms / 1000.0,
             forearm: forearm.orientation,
             hand: hand.orientation,
             forearm_rate: forearm.rate_rad_s,
             hand_rate: hand.rate_rad_s,
+            tilts_trusted: !hand.disturbed && !forearm.disturbed,
         }
     }
 }
@@ -85,6 +92,17 @@ impl HingeFit {
         self.identified[1]
     }
 
+    /// The motion turns the joint about a second axis: the hand's axis
+    /// pinned, and the rates across it disagreeing by more than a hinge's
+    /// may (whatever the tilts say, which a swing's own accelerations can
+    /// bend).
+    pub fn shows_second_axis(&self) -> bool {
+        self.samples >= MIN_SAMPLES
+            && self.hand_identified()
+            && self.residual_dps
+                > HINGE_NOISE_DPS.max(HINGE_RESIDUAL_FRACTION * self.joint_rate_dps)
+    }
+
     pub fn forearm_identified(&self) -> bool {
         self.identified[0]
     }
@@ -113,9 +131,9 @@ pub const HINGE_NOISE_DPS: f64 = 3.0;
 pub const HINGE_TILT_DEG: f64 = 3.0;
 /// Fewest moving samples that can show an axis.
 const MIN_SAMPLES: usize = 100;
-/// Samples closer in time than this share most of their error: the
-/// standard errors count one in this many as independent.
-const CORRELATED_SAMPLES: f64 = 10.0;
+/// Samples closer in time than this share most of their error, s: the
+/// likelihood counts one sample in each such span as independent.
+const CORRELATION_S: f64 = 0.1;
 /// Residuals past this are weighed down (Huber), rad/s (5 deg/s).
 const HUBER_RAD_S: f64 = 5.0 * DEG;
 /// What one unit of the tilts' residual (the cosine of the axis's angle
@@ -147,6 +165,8 @@ struct Normal {
     cost: f64,
     /// Sums of squares: the rates' residual (rad/s)², the tilts' (unitless).
     squared: [f64; 2],
+    /// Samples whose tilts were fitted.
+    tilts: usize,
 }
 
 fn normal_equations(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> Normal {
@@ -156,6 +176,7 @@ fn normal_equations(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> Normal {
         jtr: DVec4::ZERO,
         cost: 0.0,
         squared: [0.0; 2],
+        tilts: 0,
     };
     let mut add = |r: f64, row: DVec4, huber: f64| {
         let w = if r.abs() <= huber {
@@ -172,6 +193,7 @@ fn normal_equations(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> Normal {
         };
     };
     let mut squared = [0.0; 2];
+    let mut tilts = 0;
     for s in samples {
         let (nf, gf) = across(s.forearm_rate, j1);
         let (nh, gh) = across(s.hand_rate, j2);
@@ -181,19 +203,23 @@ fn normal_equations(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> Normal {
             DVec4::new(gf.dot(t1.0), gf.dot(t1.1), -gh.dot(t2.0), -gh.dot(t2.1)),
             HUBER_RAD_S,
         );
-        // The axis's tilt is the same seen from either segment.
-        let (uf, uh) = (s.forearm.inverse() * DVec3::Z, s.hand.inverse() * DVec3::Z);
-        let tilt = uf.dot(j1) - uh.dot(j2);
-        let w = TILT_WEIGHT_RAD_S;
-        add(
-            w * tilt,
-            DVec4::new(uf.dot(t1.0), uf.dot(t1.1), -uh.dot(t2.0), -uh.dot(t2.1)) * w,
-            HUBER_RAD_S,
-        );
         squared[0] += r * r;
-        squared[1] += tilt * tilt;
+        if s.tilts_trusted {
+            // The axis's tilt is the same seen from either segment.
+            let (uf, uh) = (s.forearm.inverse() * DVec3::Z, s.hand.inverse() * DVec3::Z);
+            let tilt = uf.dot(j1) - uh.dot(j2);
+            let w = TILT_WEIGHT_RAD_S;
+            add(
+                w * tilt,
+                DVec4::new(uf.dot(t1.0), uf.dot(t1.1), -uh.dot(t2.0), -uh.dot(t2.1)) * w,
+                HUBER_RAD_S,
+            );
+            squared[1] += tilt * tilt;
+            tilts += 1;
+        }
     }
     out.squared = squared;
+    out.tilts = tilts;
     out
 }
 
@@ -299,7 +325,7 @@ pub fn fit_axes(samples: &[HingeSample]) -> HingeFit {
     let normal = normal_equations(&moving, j1, j2);
     let n = moving.len().max(1) as f64;
     let residual = libm::sqrt(normal.squared[0] / n);
-    let tilt_residual = libm::sqrt(normal.squared[1] / n);
+    let tilt_residual = libm::sqrt(normal.squared[1] / normal.tilts.max(1) as f64);
     let identified = pinned(&moving, j1, j2);
     let (sign, joint_rate) = relative_sign(&moving, j1, j2);
     let j2 = j2 * sign;
@@ -352,6 +378,38 @@ fn relative_sign(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> (f64, f64) {
     (sign, rms(sign))
 }
 
+/// The direction, in axis `which`'s two tangents (0: the forearm's, 1:
+/// the hand's), in which the curvature of the cost is least once the
+/// other axis follows (the Schur complement of its block): a unit 2-vector.
+fn weakest_direction(m: &[[f64; 4]; 4], which: usize) -> DVec2 {
+    let (own, other) = if which == 0 { (0, 2) } else { (2, 0) };
+    let at = |r: usize, c: usize| m[c][r];
+    let block = |r: usize, c: usize| [[at(r, c), at(r, c + 1)], [at(r + 1, c), at(r + 1, c + 1)]];
+    let (a, b, d) = (block(own, own), block(own, other), block(other, other));
+    let eps = 1e-9 * (d[0][0] + d[1][1]) + 1e-300;
+    let det = (d[0][0] + eps) * (d[1][1] + eps) - d[0][1] * d[1][0];
+    let inv = [
+        [(d[1][1] + eps) / det, -d[0][1] / det],
+        [-d[1][0] / det, (d[0][0] + eps) / det],
+    ];
+    let mut s = a;
+    for (i, row) in s.iter_mut().enumerate() {
+        for (j, value) in row.iter_mut().enumerate() {
+            let mut sum = 0.0;
+            for (k, inv_row) in inv.iter().enumerate() {
+                for (l, x) in inv_row.iter().enumerate() {
+                    sum += b[i][k] * x * b[j][l];
+                }
+            }
+            *value -= sum;
+        }
+    }
+    // The eigenvector of the smaller eigenvalue of [[p, q], [q, r]].
+    let (p, q, r) = (s[0][0], 0.5 * (s[0][1] + s[1][0]), s[1][1]);
+    let angle = 0.5 * libm::atan2(2.0 * q, p - r) + core::f64::consts::FRAC_PI_2;
+    DVec2::new(libm::cos(angle), libm::sin(angle))
+}
+
 /// The mean product of the axis's vertical parts in the two frames under
 /// which it counts as level (10 deg from horizontal: sin² 10 deg).
 const LEVEL_TILT: f64 = 0.03;
@@ -365,15 +423,30 @@ const LEVEL_TILT: f64 = 0.03;
 /// derivatives vanish at the solution.)
 fn pinned(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> [bool; 2] {
     let base = normal_equations(samples, j1, j2).cost;
-    // Two residuals a sample.
-    let sigma = libm::sqrt(base / (2.0 * samples.len().max(1) as f64)).max(SMOOTH_RAD_S);
-    // 10 log-likelihood units, counting one sample in CORRELATED_SAMPLES.
-    let threshold = base + 20.0 * CORRELATED_SAMPLES * sigma * sigma;
+    let n = samples.len().max(1) as f64;
+    let normal = normal_equations(samples, j1, j2);
+    let sigma = libm::sqrt(base / (n + normal.tilts as f64)).max(SMOOTH_RAD_S);
+    // Samples per independent one: the mean spacing against CORRELATION_S.
+    let span_s = match (samples.first(), samples.last()) {
+        (Some(a), Some(b)) => (b.time_s - a.time_s).abs(),
+        _ => 0.0,
+    };
+    let per_independent = (CORRELATION_S * n / span_s.max(1e-9)).max(1.0);
+    // 10 log-likelihood units.
+    let threshold = base + 20.0 * per_independent * sigma * sigma;
     let turn = AXIS_ERROR_DEG * DEG;
+    let jtj = normal.jtj.to_cols_array_2d();
     let pins = |which: usize| {
         let axis = if which == 0 { j1 } else { j2 };
         let (u, v) = tangents(axis);
-        [u, v, (u + v).normalize(), (u - v).normalize()]
+        // The curvature's weakest direction first: a free direction between
+        // the tangents would pass a test of the tangents alone.
+        let weakest = weakest_direction(&jtj, which);
+        let (a, b) = (
+            u * weakest.x + v * weakest.y,
+            u * -weakest.y + v * weakest.x,
+        );
+        [a, b, (a + b).normalize(), (a - b).normalize()]
             .into_iter()
             .flat_map(|t| [t, -t])
             .all(|t| {
@@ -542,10 +615,12 @@ mod tests {
                     axis * (angle / dt)
                 };
                 HingeSample {
+                    time_s: t,
                     forearm: f0,
                     hand: h0,
                     forearm_rate: rate(f0, f1),
                     hand_rate: rate(h0, h1),
+                    tilts_trusted: true,
                 }
             })
             .collect()
@@ -591,11 +666,13 @@ mod tests {
                 let dev = 0.3 * libm::sin(1.3 * t);
                 // Forearm still; the hand turns about y and about its own z.
                 HingeSample {
+                    time_s: t,
                     forearm: DQuat::IDENTITY,
                     hand: DQuat::IDENTITY,
                     forearm_rate: DVec3::ZERO,
                     hand_rate: DQuat::from_rotation_z(-dev) * DVec3::Y * flex_rate
                         + DVec3::Z * dev_rate,
+                    tilts_trusted: true,
                 }
             })
             .collect();

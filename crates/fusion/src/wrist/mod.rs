@@ -20,6 +20,7 @@
 //! | [`hinge`] | a one-axis joint: its axis in each sensor from the gyroscopes and the axis's tilt, the heading from the axis, the angle about it |
 //! | [`refit`] | the same, causal: refitted as a live stream goes |
 //! | [`stream`] | the causal form (the live view's) |
+//! | [`watch`] | the joint model a live stream follows, chosen as the motion shows it |
 //! | [`offline`] | the whole-trial form: forward and backward passes blended; the joint model (hinge, two-axis wrist, any mounting) chosen from the data |
 
 pub mod axes;
@@ -34,6 +35,7 @@ pub mod refit;
 pub mod selfcal;
 pub mod sensor;
 pub mod stream;
+pub mod watch;
 
 pub use mounting::Mounting;
 pub use offline::{
@@ -43,6 +45,7 @@ pub use offline::{
 pub use params::WristParams;
 pub use selfcal::UnitEvidence;
 pub use stream::{WristSample, WristStream};
+pub use watch::JointModel;
 
 use jointlab_protocol::Scale;
 

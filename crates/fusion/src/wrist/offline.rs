@@ -24,10 +24,12 @@ use super::mounting::Mounting;
 use super::selfcal::{SelfCalibration, UnitEvidence};
 use super::sensor::{SensorEstimate, SensorTracker};
 use super::stream::{WristSample, WristStream};
+use super::watch::NOMINAL_WITHIN_DEG;
 use super::WristParams;
 use crate::angles::wrap_180;
 use crate::input::{SensorSeries, StreamSample, TwoSensorInput};
 use crate::output::{AngleSample, AngleSeries, Caveats, Quality};
+use crate::vqf::VqfParams;
 use alloc::vec::Vec;
 use glam::{DQuat, DVec3};
 
@@ -48,8 +50,9 @@ enum Direction {
     Backward,
 }
 
-/// The streaming form over the whole trial, in arrival order.
-pub fn run_streaming(input: &TwoSensorInput, params: &WristParams) -> Vec<WristSample> {
+/// The streaming form over the whole trial, in arrival order; the
+/// caveats are those of the model it ended on.
+pub fn run_streaming(input: &TwoSensorInput, params: &WristParams) -> AngleSeries {
     run_streaming_with_history(input, params, &Default::default())
 }
 
@@ -63,10 +66,10 @@ pub fn run_streaming_with_history(
     input: &TwoSensorInput,
     params: &WristParams,
     history: &[UnitEvidence; 2],
-) -> Vec<WristSample> {
+) -> AngleSeries {
     let (hand, forearm) = (&input.hand, &input.forearm);
     if hand.is_empty() || forearm.is_empty() {
-        return Vec::new();
+        return AngleSeries::default();
     }
     let calibrations = [&history[0], &history[1]].map(|h| h.calibration());
     let mut stream = WristStream::new(*params, super::gyro_clip_dps(&input.scale))
@@ -81,7 +84,11 @@ pub fn run_streaming_with_history(
         }
     }
     stream.flush(&mut |w| out.push(w));
-    out
+    AngleSeries {
+        samples: out.iter().map(|w| w.angle).collect(),
+        quality: out.iter().map(|w| w.quality).collect(),
+        caveats: stream.caveats(),
+    }
 }
 
 /// The offline form, the axes fitted from the nominal mounting (`best`).
@@ -120,27 +127,26 @@ pub fn run_with_history(
     } else {
         [SelfCalibration::default(); 2]
     };
-    let end_biases = end_biases(input, params, &calibrations);
-    let backward = sensor_pass(
-        input,
-        params,
-        &calibrations,
-        Direction::Backward,
-        Some(end_biases.map(|b| -b)),
-    );
-    let forward = sensor_pass(
-        input,
-        params,
-        &calibrations,
-        Direction::Forward,
-        Some(backward.biases.map(|b| -b)),
-    );
-    let forward_pairs = forward.pairs();
-    let backward_pairs = backward.pairs();
+    let (forward_pairs, backward_pairs) = paired_passes(input, params, &calibrations);
     let hinge = fit_hinge(&forward_pairs);
     if search != AxisSearch::None && hinge.is_hinge() {
         let model = HingeModel::of(&hinge, &forward_pairs);
-        if model.vertical || !model.near_nominal {
+        if model.vertical {
+            // About a vertical axis the motion shows no heading, so no
+            // gyroscope bias along it either: what the estimators learnt of
+            // it in motion is noise (0.1 deg/s on the real yaw shaft, whose
+            // raw rates drift 0.02 deg/s). Their biases come from rest alone.
+            let rest_only = WristParams {
+                vqf: VqfParams {
+                    motion_bias_est_enabled: false,
+                    ..params.vqf
+                },
+                ..*params
+            };
+            let (forward_pairs, backward_pairs) = paired_passes(input, &rest_only, &calibrations);
+            return (hinge_series(&forward_pairs, &backward_pairs, &model), None);
+        }
+        if !model.near_nominal {
             return (hinge_series(&forward_pairs, &backward_pairs, &model), None);
         }
     }
@@ -213,47 +219,32 @@ fn fit_hinge(pairs: &[(SensorEstimate, ForearmAt)]) -> HingeFit {
 /// A hinge's axes made ready for its angle.
 struct HingeModel {
     axes: HingeAxes,
-    /// Both axes within [`NOMINAL_WITHIN_DEG`] of the contract's flexion axis.
+    /// The axes lie near the contract's flexion axis ([`super::watch::near_nominal`]).
     near_nominal: bool,
     /// The axis is within [`hinge::VERTICAL_DEG`] of vertical most of the time.
     vertical: bool,
 }
 
-/// How far from the contract's flexion axis a hinge's may lie and still be
-/// taken as mounted as the contract says, deg (a sensor strapped on a
-/// little crooked).
-const NOMINAL_WITHIN_DEG: f64 = 30.0;
 /// The first seconds whose poses set a forearm axis the motion did not
 /// show, s.
 const FOREARM_AXIS_FROM_S: f64 = 5.0;
 
 impl HingeModel {
     fn of(fit: &HingeFit, pairs: &[(SensorEstimate, ForearmAt)]) -> Self {
-        let mut hand = fit.axes.hand;
-        // A forearm that never turned across the axis does not show it:
-        // it is where the hand's lies in the forearm's frame at the start,
-        // the earth frames taken as one (the heading filter then follows
-        // any drift).
-        let forearm = if fit.forearm_identified() {
-            fit.axes.forearm
+        // The first seconds' poses set a forearm axis the motion did not show.
+        let first_ms = pairs.first().map_or(0.0, |(h, _)| h.own_ms);
+        let start: Vec<HingeSample> = pairs
+            .iter()
+            .take_while(|(h, _)| (h.own_ms - first_ms).abs() <= FOREARM_AXIS_FROM_S * 1000.0)
+            .map(|(h, f)| HingeSample::of_pair(h, f))
+            .collect();
+        let HingeAxes { forearm, hand } = super::watch::hinge_axes(fit, &start);
+        let near_nominal = super::watch::near_nominal(fit, &HingeAxes { forearm, hand });
+        let HingeAxes { forearm, hand } = if near_nominal {
+            super::watch::contract_signs(HingeAxes { forearm, hand })
         } else {
-            let first_ms = pairs.first().map_or(0.0, |(h, _)| h.own_ms);
-            let sum: DVec3 = pairs
-                .iter()
-                .take_while(|(h, _)| (h.own_ms - first_ms).abs() <= FOREARM_AXIS_FROM_S * 1000.0)
-                .map(|(h, f)| f.orientation.inverse() * (h.orientation * hand))
-                .sum();
-            sum.try_normalize().unwrap_or(DVec3::Y)
+            HingeAxes { forearm, hand }
         };
-        // The contract's flexion axis is y in both frames: point the pair
-        // its way, so that the contract's sign applies where both lie near it.
-        let mut forearm = forearm;
-        if forearm.y < 0.0 {
-            forearm = -forearm;
-            hand = -hand;
-        }
-        let within = |v: DVec3| v.y >= libm::cos(NOMINAL_WITHIN_DEG.to_radians());
-        let near_nominal = within(hand) && within(forearm);
         let vertical_z = libm::cos(hinge::VERTICAL_DEG.to_radians());
         let vertical = pairs
             .iter()
@@ -280,6 +271,24 @@ fn hinge_series(
     let reference = forward_pass.reference;
     let mut backward_pass = hinge_pass(backward, model, Some(reference)).samples;
     backward_pass.reverse();
+    // Where the heading is never seen, each pass's zero is its own earth
+    // frames' (no reading relates the two): the backward pass is brought to
+    // the forward's by their median difference, or the blend's shifting
+    // weights would turn that constant into a drift.
+    let mut differences: Vec<f64> = forward_pass
+        .samples
+        .iter()
+        .zip(&backward_pass)
+        .map(|(f, b)| wrap_180(b.angle.flexion_deg - f.angle.flexion_deg))
+        .collect();
+    if !differences.is_empty() {
+        let middle = differences.len() / 2;
+        let (_, median, _) = differences.select_nth_unstable_by(middle, f64::total_cmp);
+        let median = *median;
+        for b in &mut backward_pass {
+            b.angle.flexion_deg -= median;
+        }
+    }
     let mut series = blend(&forward_pass.samples, &backward_pass);
     if !model.near_nominal {
         // Zero at the trial's start.
@@ -400,6 +409,36 @@ fn hinge_pass(
 /// The reference pose of an unknown mounting is the most confident pair
 /// within this of a pass's start, s.
 const REFERENCE_WITHIN_S: f64 = 10.0;
+
+/// The pairs of the backward pass (from each gyroscope's bias at the
+/// trial's end) and of the forward pass after it (from the bias the
+/// backward one found at the start), [forward, backward].
+#[allow(clippy::type_complexity)]
+fn paired_passes(
+    input: &TwoSensorInput,
+    params: &WristParams,
+    calibrations: &[SelfCalibration; 2],
+) -> (
+    Vec<(SensorEstimate, ForearmAt)>,
+    Vec<(SensorEstimate, ForearmAt)>,
+) {
+    let end_biases = end_biases(input, params, calibrations);
+    let backward = sensor_pass(
+        input,
+        params,
+        calibrations,
+        Direction::Backward,
+        Some(end_biases.map(|b| -b)),
+    );
+    let forward = sensor_pass(
+        input,
+        params,
+        calibrations,
+        Direction::Forward,
+        Some(backward.biases.map(|b| -b)),
+    );
+    (forward.pairs(), backward.pairs())
+}
 
 /// The two passes blended by confidence.
 fn blend(forward: &[WristSample], backward: &[WristSample]) -> AngleSeries {

@@ -30,6 +30,8 @@ pub struct AxisRefit {
     params: AxisParams,
     /// The fit in progress, with the mounting it started from.
     fit: Option<(AxisFit, Mounting)>,
+    /// The last finished fit's verdict on the mounting in use.
+    fits: Option<bool>,
 }
 
 impl Default for AxisRefit {
@@ -45,11 +47,18 @@ impl Default for AxisRefit {
                 ..AxisParams::default()
             },
             fit: None,
+            fits: None,
         }
     }
 }
 
 impl AxisRefit {
+    /// Whether the last finished fit found the motion explained by a
+    /// universal joint near the contract's mounting (`None` before the first).
+    pub fn mounting_fits(&self) -> Option<bool> {
+        self.fits
+    }
+
     /// A confident pair (sensor orientations and the heading in use); a new
     /// mounting when a fit found one.
     pub fn observe(&mut self, sample: AxisSample, current: Mounting) -> Option<Mounting> {
@@ -78,6 +87,14 @@ impl AxisRefit {
             let plausible = |axis: glam::DVec3, nominal: glam::DVec3| {
                 axis.angle_between(nominal).to_degrees() < MAX_FROM_NOMINAL_DEG
             };
+            // Whether a universal joint near the contract's mounting explains
+            // the motion: the fit converged on one, or left it unexcited.
+            self.fits = Some(
+                result.samples < 100
+                    || (result.residual_deg <= MAX_RESIDUAL_DEG
+                        && plausible(result.mounting.flexion_axis(), glam::DVec3::Y)
+                        && plausible(result.mounting.deviation_axis(), glam::DVec3::Z)),
+            );
             // A mounting set meanwhile by someone else wins.
             return (result.identified
                 && !moved_meanwhile

@@ -132,6 +132,16 @@ impl SensorTracker {
     }
 
     /// The sampling interval in use, ms.
+    /// Learns the gyroscope's bias at rest only from now on (and, before
+    /// the estimator starts, from its start): for a turn about the vertical,
+    /// whose bias along it no motion shows.
+    pub fn bias_from_rest_only(&mut self) {
+        self.params.vqf.motion_bias_est_enabled = false;
+        if let Some(vqf) = self.vqf.as_mut() {
+            vqf.set_motion_bias_est_enabled(false);
+        }
+    }
+
     pub fn interval_ms(&self) -> f64 {
         self.interval_ms
     }

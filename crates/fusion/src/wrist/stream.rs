@@ -7,12 +7,14 @@
 use super::axes::AxisSample;
 use super::combine::{Combiner, ForearmAt};
 use super::mounting::Mounting;
+use super::offline::UNIDENTIFIED_CONFIDENCE;
 use super::refit::AxisRefit;
 use super::selfcal::SelfCalibration;
 use super::sensor::{SensorEstimate, SensorTracker};
+use super::watch::{JointModel, ModelWatch, IDENTIFYING_CONFIDENCE};
 use super::WristParams;
 use crate::input::StreamSample;
-use crate::output::{AngleSample, Quality};
+use crate::output::{AngleSample, Caveats, Quality};
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
 use glam::DQuat;
@@ -41,6 +43,8 @@ pub struct WristStream {
     combiner: Combiner,
     /// The causal axis fit, unless the mounting was given.
     refit: Option<AxisRefit>,
+    /// Which joint model the angles follow ([`super::watch`]).
+    watch: ModelWatch,
     scratch: Vec<SensorEstimate>,
 }
 
@@ -65,6 +69,7 @@ impl WristStream {
             forearm_recent: VecDeque::new(),
             combiner: Combiner::new(params, mounting),
             refit: None,
+            watch: ModelWatch::default(),
             scratch: Vec::new(),
         }
     }
@@ -136,10 +141,47 @@ impl WristStream {
                 return;
             };
             self.waiting.pop_front();
-            let sample = self.combiner.combine(&hand, &forearm);
+            let mut sample = self.combiner.combine(&hand, &forearm);
             self.refit_axes(&hand, &forearm, &sample);
+            self.watch.observe(&hand, &forearm);
+            if self.watch.caveats().heading_unobservable {
+                self.hand.bias_from_rest_only();
+                self.forearm.bias_from_rest_only();
+            }
+            let unfit = self.watch.model() == JointModel::Wrist
+                && self.refit.as_ref().and_then(|r| r.mounting_fits()) == Some(false);
+            self.watch.set_mounting_not_identified(unfit);
+            if unfit {
+                sample.quality.confidence = sample.quality.confidence.min(UNIDENTIFIED_CONFIDENCE);
+            }
+            match self.watch.model() {
+                JointModel::Identifying => {
+                    sample.quality.confidence =
+                        sample.quality.confidence.min(IDENTIFYING_CONFIDENCE);
+                }
+                JointModel::Wrist => {}
+                JointModel::Hinge => {
+                    if let Some(reading) = self.watch.hinge_reading(&hand, &forearm) {
+                        sample.angle.flexion_deg = reading.flexion_deg;
+                        sample.angle.deviation_deg = 0.0;
+                        sample.quality.confidence =
+                            hand.confidence * forearm.confidence * reading.heading_confidence;
+                        sample.quality.heading_unobserved = reading.heading_unobserved;
+                    }
+                }
+            }
             out(sample);
         }
+    }
+
+    /// The joint model the angles follow now.
+    pub fn model(&self) -> JointModel {
+        self.watch.model()
+    }
+
+    /// What the stream cannot tell, as far as its model knows now.
+    pub fn caveats(&self) -> Caveats {
+        self.watch.caveats()
     }
 
     /// Offers a confident pair to the axis fit; adopts what it finds.

@@ -1,0 +1,323 @@
+//! The joint model a live stream follows, chosen causally: the hinge fit
+//! ([`super::hinge`]) rerun every [`REFIT_S`] on the recent pairs, and,
+//! once it finds a hinge the two-axis model cannot read (an axis away from
+//! the contract's mounting, or along gravity), the hinge's angle from then
+//! on. Until the first fit the model is not known and the stream says so
+//! ([`JointModel::Identifying`]).
+
+use super::combine::ForearmAt;
+use super::hinge::{self, HeadingFilter, HingeAxes, HingeFit, HingeSample};
+use super::sensor::SensorEstimate;
+use crate::angles::Unwrapper;
+use crate::output::Caveats;
+use alloc::collections::VecDeque;
+use alloc::vec::Vec;
+use glam::{DQuat, DVec3};
+
+/// Which model the stream's angles come from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum JointModel {
+    /// Too little motion yet to tell: the angles are the two-axis model's
+    /// at the contract's mounting, with their confidence held low.
+    #[default]
+    Identifying,
+    /// The two-axis wrist (flexion and deviation).
+    Wrist,
+    /// A hinge: flexion alone.
+    Hinge,
+}
+
+impl JointModel {
+    /// For a clinician.
+    pub fn describe(self) -> &'static str {
+        match self {
+            JointModel::Identifying => {
+                "identifying the joint: move the wrist (flexion, then side to side)"
+            }
+            JointModel::Wrist => "wrist model: flexion and deviation",
+            JointModel::Hinge => "hinge model: flexion only",
+        }
+    }
+}
+
+/// Pairs kept at most this often, s.
+const STRIDE_S: f64 = 0.05;
+/// The window the fit sees, s.
+const WINDOW_S: f64 = 120.0;
+/// A fit is rerun this often, s.
+pub const REFIT_S: f64 = 10.0;
+/// The first fit waits for this many moving pairs (about 8 s of motion).
+const FIRST_FIT_MOVING: usize = 160;
+/// A pair is moving when either sensor turns faster than this, rad/s (5 deg/s).
+const MOVING_RAD_S: f64 = 5.0 * core::f64::consts::PI / 180.0;
+/// The largest confidence while identifying.
+pub const IDENTIFYING_CONFIDENCE: f64 = 0.3;
+
+/// The hinge's own causal state.
+#[derive(Clone, Debug)]
+struct LiveHinge {
+    axes: HingeAxes,
+    near_nominal: bool,
+    filter: HeadingFilter,
+    reference: Option<DQuat>,
+    unwrap: Unwrapper,
+    last_ms: Option<f64>,
+    /// Since when the heading has gone unread, ms (for the drift's variance).
+    unread_since_ms: Option<f64>,
+    /// The reading the last hinge state ended on, deg: this one starts there.
+    carried_deg: Option<f64>,
+    /// Added to every reading, deg (set so the first equals `carried_deg`).
+    offset_deg: f64,
+    /// The last reading, deg.
+    last_deg: Option<f64>,
+}
+
+/// The stream's model choice.
+#[derive(Clone, Debug, Default)]
+pub struct ModelWatch {
+    samples: VecDeque<(f64, HingeSample)>,
+    moving: usize,
+    next_fit_s: Option<f64>,
+    model: JointModel,
+    caveats: Caveats,
+    hinge: Option<LiveHinge>,
+}
+
+/// A hinge angle for one pair: flexion (deg), the heading's confidence, and
+/// whether the heading is read here.
+pub struct HingeReading {
+    pub flexion_deg: f64,
+    pub heading_confidence: f64,
+    pub heading_unobserved: bool,
+}
+
+impl ModelWatch {
+    pub fn model(&self) -> JointModel {
+        self.model
+    }
+
+    pub fn caveats(&self) -> Caveats {
+        self.caveats
+    }
+
+    /// The two-axis model's fit says the contract's mounting does not
+    /// explain the motion (or, again, that it does).
+    pub fn set_mounting_not_identified(&mut self, unfit: bool) {
+        if self.model == JointModel::Wrist {
+            self.caveats.mounting_not_identified = unfit;
+        }
+    }
+
+    /// Takes one pair; refits when due. The model may change here.
+    pub fn observe(&mut self, hand: &SensorEstimate, forearm: &ForearmAt) {
+        let time_s = hand.own_ms / 1000.0;
+        if self
+            .samples
+            .back()
+            .is_some_and(|(t, _)| (time_s - t).abs() < STRIDE_S)
+        {
+            return;
+        }
+        let sample = HingeSample::of_pair(hand, forearm);
+        let moving =
+            |s: &HingeSample| s.forearm_rate.length().max(s.hand_rate.length()) > MOVING_RAD_S;
+        self.moving += usize::from(moving(&sample));
+        self.samples.push_back((time_s, sample));
+        while self
+            .samples
+            .front()
+            .is_some_and(|(t, _)| (time_s - t).abs() > WINDOW_S)
+        {
+            if let Some((_, old)) = self.samples.pop_front() {
+                self.moving -= usize::from(moving(&old));
+            }
+        }
+        let due = match self.next_fit_s {
+            None => self.moving >= FIRST_FIT_MOVING,
+            Some(t) => time_s >= t,
+        };
+        if due {
+            self.next_fit_s = Some(time_s + REFIT_S);
+            let window: Vec<HingeSample> = self.samples.iter().map(|(_, s)| *s).collect();
+            let fit = hinge::fit_axes(&window);
+            self.decide(&fit, &window);
+        }
+    }
+
+    /// The model the fit supports. A hinge already followed keeps its
+    /// state (its reference and heading) while the new axes agree with it.
+    fn decide(&mut self, fit: &HingeFit, window: &[HingeSample]) {
+        if !fit.is_hinge() {
+            // A hinge model already chosen stays until the motion shows a
+            // second axis (a pause, or a swing that bends the tilts, is no reason).
+            if self.model != JointModel::Hinge || fit.shows_second_axis() {
+                self.model = JointModel::Wrist;
+                self.caveats = Caveats::default();
+                self.hinge = None;
+            }
+            return;
+        }
+        let start = &window[..window.len().min(FOREARM_AXIS_SAMPLES)];
+        let axes = hinge_axes(fit, start);
+        let near_nominal = near_nominal(fit, &axes);
+        let axes = if near_nominal {
+            contract_signs(axes)
+        } else {
+            axes
+        };
+        let vertical = window
+            .iter()
+            .filter(|s| (s.forearm * axes.forearm).z.abs() >= VERTICAL_COS)
+            .count()
+            * 2
+            > window.len();
+        self.caveats = Caveats {
+            deviation_not_measured: true,
+            sign_unknown: !near_nominal,
+            heading_unobservable: vertical,
+            mounting_not_identified: false,
+        };
+        if near_nominal && !vertical {
+            self.model = JointModel::Wrist;
+            self.hinge = None;
+            return;
+        }
+        self.model = JointModel::Hinge;
+        let same = self.hinge.as_ref().is_some_and(|h| {
+            h.axes.forearm.dot(axes.forearm) > SAME_AXIS_COS
+                && h.axes.hand.dot(axes.hand) > SAME_AXIS_COS
+        });
+        if !same {
+            // New axes: a new reference, the reading carried on from the
+            // last where the zero is the hinge's own.
+            let carried_deg = self.hinge.as_ref().and_then(|h| h.last_deg);
+            self.hinge = Some(LiveHinge {
+                axes,
+                near_nominal,
+                filter: HeadingFilter::default(),
+                reference: None,
+                unwrap: Unwrapper::default(),
+                last_ms: None,
+                unread_since_ms: None,
+                carried_deg: carried_deg.filter(|_| !near_nominal),
+                offset_deg: 0.0,
+                last_deg: None,
+            });
+        }
+    }
+
+    /// The hinge's angle at this pair, once the model is a hinge.
+    pub fn hinge_reading(
+        &mut self,
+        hand: &SensorEstimate,
+        forearm: &ForearmAt,
+    ) -> Option<HingeReading> {
+        let h = self.hinge.as_mut()?;
+        let dt_s = h
+            .last_ms
+            .map_or(0.0, |ms| ((hand.own_ms - ms) / 1000.0).abs());
+        h.last_ms = Some(hand.own_ms);
+        let a = forearm.orientation * h.axes.forearm;
+        let was_observed = h.filter.observed();
+        let step = h.filter.update(a, hand.orientation * h.axes.hand, dt_s);
+        let delta = if h.filter.observed() {
+            step.delta_rad
+        } else {
+            0.0
+        };
+        let relative =
+            forearm.orientation.inverse() * DQuat::from_rotation_z(delta) * hand.orientation;
+        let fresh = !was_observed && h.filter.observed();
+        if h.reference.is_none() || (fresh && !h.near_nominal) {
+            h.reference = Some(if h.near_nominal {
+                DQuat::IDENTITY
+            } else {
+                relative
+            });
+            h.unwrap = Unwrapper::default();
+            // Where the zero is the hinge's own, it moves with the
+            // reference: the reading goes on from the last one.
+            if !h.near_nominal {
+                h.offset_deg = h.last_deg.or(h.carried_deg).unwrap_or(0.0);
+            }
+        }
+        let reference = h.reference.unwrap_or(DQuat::IDENTITY);
+        let theta = hinge::twist_rad(relative * reference.inverse(), h.axes.forearm);
+        let variance = if h.filter.observed() {
+            step.variance
+        } else {
+            let since = *h.unread_since_ms.get_or_insert(hand.own_ms);
+            hinge::drift_variance((hand.own_ms - since).abs() / 1000.0)
+        };
+        let flexion_deg = h.unwrap.unwrap(-theta.to_degrees()) + h.offset_deg;
+        h.last_deg = Some(flexion_deg);
+        Some(HingeReading {
+            flexion_deg,
+            heading_confidence: hinge::heading_confidence(variance),
+            heading_unobserved: a.z.abs() >= VERTICAL_COS,
+        })
+    }
+}
+
+/// How far from the contract's axes a joint's may lie and still be taken
+/// as mounted as the contract says, deg (a sensor strapped on a little
+/// crooked).
+pub const NOMINAL_WITHIN_DEG: f64 = 30.0;
+/// Its cosine.
+const NOMINAL_COS: f64 = 0.866_025_403_784_438_6;
+/// Within [`hinge::VERTICAL_DEG`] of vertical (20 deg).
+const VERTICAL_COS: f64 = 0.939_692_620_785_908_4;
+/// A refit within 5 deg of the axes followed keeps the hinge's state.
+const SAME_AXIS_COS: f64 = 0.996_194_698_091_745_5;
+
+/// The fit's axes, pointed the contract's way (y) as a pair. A forearm
+/// that never turned across the axis does not show it: it is where the
+/// hand's lies in the forearm's frame over `start`'s poses, the two earth
+/// frames taken as one (a heading filter then follows any drift).
+pub fn hinge_axes(fit: &HingeFit, start: &[HingeSample]) -> HingeAxes {
+    let mut hand = fit.axes.hand;
+    let mut forearm = if fit.forearm_identified() {
+        fit.axes.forearm
+    } else {
+        let sum: DVec3 = start
+            .iter()
+            .map(|s| s.forearm.inverse() * (s.hand * hand))
+            .sum();
+        sum.try_normalize().unwrap_or(DVec3::Y)
+    };
+    // The axis the motion pinned decides the pair's direction.
+    let pinned = if fit.forearm_identified() {
+        forearm
+    } else {
+        hand
+    };
+    if pinned.y < 0.0 {
+        forearm = -forearm;
+        hand = -hand;
+    }
+    HingeAxes { forearm, hand }
+}
+
+/// Both axes lie within 30 deg of the contract's flexion axis (y, either
+/// way), as far as the motion showed them: a forearm axis it did not pin
+/// is no evidence.
+pub fn near_nominal(fit: &HingeFit, axes: &HingeAxes) -> bool {
+    axes.hand.y.abs() >= NOMINAL_COS
+        && (!fit.forearm_identified() || axes.forearm.y.abs() >= NOMINAL_COS)
+}
+
+/// The axes as the contract points them (+y in both sensors), for a
+/// mounting near the contract's. Where the axis stays level the motion
+/// cannot tell the hand's sign from the forearm's (two segments turning
+/// together read as two turning against each other); the contract can.
+pub fn contract_signs(axes: HingeAxes) -> HingeAxes {
+    let up = |v: DVec3| if v.y < 0.0 { -v } else { v };
+    HingeAxes {
+        forearm: up(axes.forearm),
+        hand: up(axes.hand),
+    }
+}
+
+/// The first pairs whose poses set a forearm axis the motion did not show
+/// (5 s).
+const FOREARM_AXIS_SAMPLES: usize = 100;
