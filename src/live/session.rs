@@ -8,7 +8,8 @@
 
 use jointlab_fusion::input::StreamSample;
 use jointlab_fusion::wrist::selfcal::SelfCalibration;
-use jointlab_fusion::wrist::{self, WristParams, WristStream};
+use jointlab_fusion::wrist::{self, JointModel, WristParams, WristStream};
+use jointlab_fusion::Caveats;
 use jointlab_fusion::{AngleSample, Quality, Roles};
 use jointlab_protocol::clock::ClockFitter;
 use jointlab_protocol::report::DongleReport;
@@ -106,6 +107,10 @@ pub struct LiveSnapshot {
     pub flexion: Vec<(f64, f64)>,
     /// Per pair member, (time s, own angle deg): hand then forearm.
     pub own_angles: [Vec<(f64, f64)>; 2],
+    /// The joint model the angles follow (identifying until the motion shows it).
+    pub model: JointModel,
+    /// What the method cannot tell from the motion so far.
+    pub caveats: Caveats,
 }
 
 impl LiveSnapshot {
@@ -401,6 +406,8 @@ impl LiveSession {
                 self.own_angles[0].iter().copied().collect(),
                 self.own_angles[1].iter().copied().collect(),
             ],
+            model: self.stream.model(),
+            caveats: self.stream.caveats(),
         }
     }
 }

@@ -3,6 +3,7 @@
 
 use crate::components::{AnglePlot, RecordingBar, SensorPanel};
 use crate::live::controller::{LiveController, Source};
+use jointlab_fusion::wrist::JointModel;
 use leptos::prelude::*;
 
 #[component]
@@ -14,6 +15,10 @@ pub fn LivePage() -> impl IntoView {
     let quality = move || snapshot.with(|s| s.latest_quality);
     let malformed = move || snapshot.with(|s| s.malformed.total());
     let dongle = move || snapshot.with(|s| s.dongle);
+    let model = move || snapshot.with(|s| s.model);
+    let caveats = move || snapshot.with(|s| s.caveats);
+    // While the model is not known, the number is not one to read.
+    let identifying = move || latest().is_some() && model() == JointModel::Identifying;
     view! {
         <section class="panel" data-testid="page-live">
             <h2>"Live"</h2>
@@ -41,6 +46,7 @@ pub fn LivePage() -> impl IntoView {
                 <span class="live-label">"Flexion"</span>
                 <span
                     class="live-angle"
+                    class:provisional=identifying
                     data-testid="live-angle"
                     data-time-s=move || latest().map(|a| format!("{:.3}", a.time_s)).unwrap_or_default()
                 >
@@ -54,6 +60,12 @@ pub fn LivePage() -> impl IntoView {
                 >
                     {move || quality().map(describe_quality).unwrap_or_default()}
                 </span>
+                <span class="live-model" data-testid="live-model" data-model=move || format!("{:?}", model()).to_lowercase() role="status">
+                    {move || latest().map(|_| capitalised(model().describe())).unwrap_or_default()}
+                </span>
+                <ul class="live-caveats" data-testid="live-caveats">
+                    {move || caveats().sentences().map(|(_, sentence)| view! { <li>{capitalised(sentence)}</li> }).collect_view()}
+                </ul>
             </div>
             <RecordingBar />
             <AnglePlot snapshot />
@@ -69,6 +81,14 @@ pub fn LivePage() -> impl IntoView {
             </p>
         </section>
     }
+}
+
+/// `text` with its first letter in capitals.
+fn capitalised(text: &str) -> String {
+    let mut chars = text.chars();
+    chars
+        .next()
+        .map_or_else(String::new, |c| c.to_uppercase().chain(chars).collect())
 }
 
 /// The latest angle's quality in words: the confidence, and what lowers it.

@@ -2,7 +2,8 @@
 // replaying a simulated recording at real speed.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdtempSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { gunzipSync } from 'node:zlib';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
 import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial } from './support.mjs';
@@ -18,6 +19,14 @@ test('the demo streams simulated sensors through the decoder', async () => {
     await page.waitForSelector(`[data-testid="sensor-status-${id}"][data-state="online"]`, { timeout: 10000 });
   }
   await page.waitForFunction(() => /^-?\d+\.\d°$/.test(document.querySelector('[data-testid="live-angle"]').textContent), null, { timeout: 15000 });
+  // Until the motion shows the joint, the number is greyed and the reason is said.
+  assert.equal(await page.getByTestId('live-model').getAttribute('data-model'), 'identifying');
+  assert.match(await page.getByTestId('live-angle').getAttribute('class'), /provisional/);
+  assert.match(await page.getByTestId('live-model').textContent(), /move the wrist/);
+  // The demo's free wrist turns about both axes: the two-axis model, then no caveat.
+  await page.waitForSelector('[data-testid="live-model"][data-model="wrist"]', { timeout: 30000 });
+  assert.doesNotMatch(await page.getByTestId('live-angle').getAttribute('class'), /provisional/);
+  assert.equal(await page.getByTestId('live-caveats').textContent(), '');
   // The garbage the simulated dongle prints at connect is counted, not fatal.
   assert.match(await page.getByTestId('malformed-count').textContent(), /skipped: [1-9]/);
   await page.waitForTimeout(4000);
@@ -70,6 +79,26 @@ test('a replayed dongle stream: states, angle agreeing with the command line, un
   await page.evaluate(() => window.__fakeSerial.replug());
   await page.waitForSelector('[data-testid="sensor-status-11"][data-state="online"]', { timeout: 5000 });
   assert.equal(await page.evaluate(() => window.__fakeSerial.opens), 2);
+  await page.close();
+});
+
+test('a real robot hinge with the sensors strapped on anyhow: the live view settles on a hinge and says the sign is unknown', async (t) => {
+  const real = join(import.meta.dirname, '../../../shared/data/real/openaxes-triangle-200.rec.csv.gz');
+  if (!existsSync(real)) {
+    t.skip('../shared/data/real is not here');
+    return;
+  }
+  const recording = join(work, 'openaxes-triangle-200.rec.csv');
+  writeFileSync(recording, gunzipSync(readFileSync(real)));
+  const page = await pageWithFakeSerial(app.context, replayOf(recording));
+  await page.goto(app.server.url);
+  await page.getByTestId('connect').click();
+  await page.waitForSelector('[data-testid="live-model"][data-model="hinge"]', { timeout: 30000 });
+  assert.match(await page.getByTestId('live-model').textContent(), /Hinge model: flexion only/);
+  const caveats = await page.getByTestId('live-caveats').textContent();
+  assert.match(caveats, /sign unknown/);
+  assert.match(caveats, /deviation not measured/);
+  await screenshot(page, 'live-hinge');
   await page.close();
 });
 
