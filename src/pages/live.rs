@@ -17,7 +17,7 @@ pub fn LivePage() -> impl IntoView {
     let dongle = move || snapshot.with(|s| s.dongle);
     let model = move || snapshot.with(|s| s.model);
     let caveats = move || snapshot.with(|s| s.caveats);
-    // While the model is not known, the number is not one to read.
+    // While the model is not known, no number is shown.
     let identifying = move || latest().is_some() && model() == JointModel::Identifying;
     view! {
         <section class="panel" data-testid="page-live">
@@ -50,7 +50,12 @@ pub fn LivePage() -> impl IntoView {
                     data-testid="live-angle"
                     data-time-s=move || latest().map(|a| format!("{:.3}", a.time_s)).unwrap_or_default()
                 >
-                    {move || latest().map_or("--".to_owned(), |a| format!("{:.1}°", a.flexion_deg))}
+                    {move || match latest() {
+                        // Not a number to read yet: the reason stands beside it.
+                        Some(_) if identifying() => "…".to_owned(),
+                        Some(a) => format!("{:.1}°", a.flexion_deg),
+                        None => "--".to_owned(),
+                    }}
                 </span>
                 <span class="muted">"(positive: flexion, negative: extension)"</span>
                 <span

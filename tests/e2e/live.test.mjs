@@ -18,13 +18,14 @@ test('the demo streams simulated sensors through the decoder', async () => {
   for (const id of ['11', '12']) {
     await page.waitForSelector(`[data-testid="sensor-status-${id}"][data-state="online"]`, { timeout: 10000 });
   }
-  await page.waitForFunction(() => /^-?\d+\.\d°$/.test(document.querySelector('[data-testid="live-angle"]').textContent), null, { timeout: 15000 });
-  // Until the motion shows the joint, the number is greyed and the reason is said.
-  assert.equal(await page.getByTestId('live-model').getAttribute('data-model'), 'identifying');
+  // Until the motion shows the joint, no number: the reason is said instead.
+  await page.waitForSelector('[data-testid="live-model"][data-model="identifying"]', { timeout: 15000 });
+  assert.equal(await page.getByTestId('live-angle').textContent(), '…');
   assert.match(await page.getByTestId('live-angle').getAttribute('class'), /provisional/);
   assert.match(await page.getByTestId('live-model').textContent(), /move the wrist/);
-  // The demo's free wrist turns about both axes: the two-axis model, then no caveat.
+  // The demo's free wrist turns about both axes: the two-axis model, a number, no caveat.
   await page.waitForSelector('[data-testid="live-model"][data-model="wrist"]', { timeout: 30000 });
+  await page.waitForFunction(() => /^-?\d+\.\d°$/.test(document.querySelector('[data-testid="live-angle"]').textContent), null, { timeout: 5000 });
   assert.doesNotMatch(await page.getByTestId('live-angle').getAttribute('class'), /provisional/);
   assert.equal(await page.getByTestId('live-caveats').textContent(), '');
   // The garbage the simulated dongle prints at connect is counted, not fatal.
@@ -58,8 +59,10 @@ test('a replayed dongle stream: states, angle agreeing with the command line, un
 
   // The live view runs the best method's streaming form: at each checkpoint the live angle
   // equals the command line's at its time (clocks are fitted as the packets come, so not to the bit).
-  // Waits of 7 s, then 3 s and 3 s: checkpoints at about 7, 10 and 13 s of a 23 s trial.
-  for (const wait of [7000, 3000, 3000]) {
+  // The live view shows no number while it identifies the joint (some 13 s here): the
+  // checkpoints come 2, 5 and 8 s after it names the wrist model, in a 23 s trial.
+  await page.waitForSelector('[data-testid="live-model"][data-model="wrist"]', { timeout: 20000 });
+  for (const wait of [2000, 3000, 3000]) {
     await page.waitForTimeout(wait);
     const { text, time } = await page.evaluate(() => {
       const el = document.querySelector('[data-testid="live-angle"]');
