@@ -88,12 +88,13 @@ impl AxisRefit {
                 axis.angle_between(nominal).to_degrees() < MAX_FROM_NOMINAL_DEG
             };
             // Whether a universal joint near the contract's mounting explains
-            // the motion: the fit converged on one, or left it unexcited.
+            // the motion: not when none does, nor when the motion pins one
+            // far from it (unexcited directions may wander: no matter).
+            let near = plausible(result.mounting.flexion_axis(), glam::DVec3::Y)
+                && plausible(result.mounting.deviation_axis(), glam::DVec3::Z);
             self.fits = Some(
                 result.samples < 100
-                    || (result.residual_deg <= MAX_RESIDUAL_DEG
-                        && plausible(result.mounting.flexion_axis(), glam::DVec3::Y)
-                        && plausible(result.mounting.deviation_axis(), glam::DVec3::Z)),
+                    || (result.residual_deg <= MAX_RESIDUAL_DEG && (!result.identified || near)),
             );
             // A mounting set meanwhile by someone else wins.
             return (result.identified

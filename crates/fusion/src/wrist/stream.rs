@@ -148,7 +148,10 @@ impl WristStream {
                 self.hand.bias_from_rest_only();
                 self.forearm.bias_from_rest_only();
             }
+            // Two axes turning, and no universal joint from the contract's
+            // mounting explains it: the mounting is not known.
             let unfit = self.watch.model() == JointModel::Wrist
+                && !self.watch.caveats().deviation_not_measured
                 && self.refit.as_ref().and_then(|r| r.mounting_fits()) == Some(false);
             self.watch.set_mounting_not_identified(unfit);
             if unfit {

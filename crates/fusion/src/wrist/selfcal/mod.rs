@@ -38,15 +38,6 @@ use gyro_fit::{GyroFit, ScaleEvidence};
 /// barely showed would only add the fit's noise).
 const SCALE_SD_APPLIED: f64 = 0.004;
 
-/// The accelerometer's fit is applied once this many distinct poses (5 deg
-/// cells) show it: its nine parameters (offsets and symmetric scale) are
-/// then set by the data, not by the prior. From fewer, a motion's own
-/// accelerations (a robot arm's sweep, an arm waved at a fixed wrist)
-/// pass for the unit's errors: OpenAXES's robot hinge read 0.96 and 0.70
-/// deg fitted from 3 and 14 poses, 0.46 and 0.50 unfitted; the simulated
-/// units' fast butterfly 0.65 fitted from fewer, 0.77 unfitted.
-const MIN_POSES_APPLIED: usize = 15;
-
 /// The poses come from blocks turning slower than this, deg/s ...
 const SLOW_RATE_DPS: f64 = 30.0;
 /// ... or, for a sensor that seldom turns so slowly, slower than this
@@ -170,13 +161,8 @@ impl UnitEvidence {
     pub fn calibration(&self) -> SelfCalibration {
         let (scale, scale_sd) = self.gyro_scale.estimate();
         let seen = scale_sd.cmplt(DVec3::splat(SCALE_SD_APPLIED));
-        let poses = self.poses.poses();
         SelfCalibration {
-            accel: if poses.len() >= MIN_POSES_APPLIED {
-                AccelFit::of_poses(&poses)
-            } else {
-                AccelFit::default()
-            },
+            accel: AccelFit::of_poses(&self.poses.poses()),
             gyro_scale: DVec3::select(seen, scale, DVec3::ZERO),
         }
     }
