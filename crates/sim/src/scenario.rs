@@ -583,19 +583,14 @@ fn hinge_vertical(seed: u64) -> Setup {
 fn pendulum_90hz(seed: u64) -> Setup {
     let duration = 60.0;
     let mut rng = SimRng::new(seed, 2);
-    // A free swing's angle: 60 deg at about 1 Hz peaks near 370 deg/s,
-    // decaying and kicked again every 15 s.
-    let kick_phase = rng.uniform(0.0, std::f64::consts::TAU);
+    // A swing at about 1 Hz whose amplitude waxes and wanes between 10 and
+    // 60 deg over 15 s: near 370 deg/s at its widest.
+    let swing_phase = rng.uniform(0.0, std::f64::consts::TAU);
     let angle = move |t: f64| {
         let since = (t - STILL_START_S).max(0.0);
-        let cycle = since % 15.0;
-        let amplitude = if t < STILL_START_S {
-            0.0
-        } else {
-            60.0 * (-cycle / 12.0).exp()
-        };
+        let amplitude = 35.0 - 25.0 * (std::f64::consts::TAU * since / 15.0).cos();
         amplitude
-            * (std::f64::consts::TAU * 0.98 * since + kick_phase).sin()
+            * (std::f64::consts::TAU * 0.98 * since + swing_phase).sin()
             * crate::motion::smooth_step(since / 0.5)
     };
     // The pivot's frame is tilted and turned slowly, as a lab's rig stands.

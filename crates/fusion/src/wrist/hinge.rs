@@ -298,19 +298,26 @@ fn start_directions() -> Vec<DVec3> {
 }
 
 /// Samples the quick starts use at most.
-const START_SAMPLES: usize = 800;
+const START_SAMPLES: usize = 400;
+/// Samples the final descent and the likelihood test use at most (the
+/// test counts samples by their time spacing, so thinning keeps its level).
+const FIT_SAMPLES: usize = 1500;
+
+/// The moving samples of `samples`, thinned evenly to at most `most`.
+fn moving_thinned(samples: &[HingeSample], most: usize) -> Vec<HingeSample> {
+    let moving = samples
+        .iter()
+        .filter(|s| s.forearm_rate.length().max(s.hand_rate.length()) > MOVING_RAD_S);
+    let count = moving.clone().count();
+    let stride = count.div_ceil(most).max(1);
+    moving.step_by(stride).copied().collect()
+}
 
 /// The hinge's axes from the moving samples of `samples`: a short descent
 /// from every pair of start directions on a thinned set, the best carried
-/// on over all.
+/// on over more.
 pub fn fit_axes(samples: &[HingeSample]) -> HingeFit {
-    let moving: Vec<HingeSample> = samples
-        .iter()
-        .filter(|s| s.forearm_rate.length().max(s.hand_rate.length()) > MOVING_RAD_S)
-        .copied()
-        .collect();
-    let stride = moving.len().div_ceil(START_SAMPLES).max(1);
-    let thin: Vec<HingeSample> = moving.iter().step_by(stride).copied().collect();
+    let thin = moving_thinned(samples, START_SAMPLES);
     let directions = start_directions();
     let mut best = (DVec3::Y, DVec3::Y, f64::INFINITY);
     for &j1 in &directions {
@@ -321,7 +328,20 @@ pub fn fit_axes(samples: &[HingeSample]) -> HingeFit {
             }
         }
     }
-    let (j1, j2, _) = descend(&moving, best.0, best.1, 30, [true, true]);
+    finish(samples, best.0, best.1)
+}
+
+/// The same, from an earlier fit's axes alone (a live stream's refit: the
+/// axes move little between two).
+pub fn refit_axes(samples: &[HingeSample], from: HingeAxes) -> HingeFit {
+    finish(samples, from.forearm, from.hand)
+}
+
+/// The descent carried on from `(j1, j2)` over up to [`FIT_SAMPLES`], and
+/// the fit's verdicts.
+fn finish(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> HingeFit {
+    let moving = moving_thinned(samples, FIT_SAMPLES);
+    let (j1, j2, _) = descend(&moving, j1, j2, 30, [true, true]);
     let normal = normal_equations(&moving, j1, j2);
     let n = moving.len().max(1) as f64;
     let residual = libm::sqrt(normal.squared[0] / n);

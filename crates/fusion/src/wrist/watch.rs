@@ -45,7 +45,9 @@ const STRIDE_S: f64 = 0.05;
 /// The window the fit sees, s.
 const WINDOW_S: f64 = 120.0;
 /// A fit is rerun this often, s.
-pub const REFIT_S: f64 = 10.0;
+pub const REFIT_S: f64 = 30.0;
+/// A refit takes at most this many of the window's pairs, evenly spread.
+const REFIT_SAMPLES: usize = 400;
 /// The first fit waits for this many moving pairs (about 8 s of motion).
 const FIRST_FIT_MOVING: usize = 160;
 /// A pair is moving when either sensor turns faster than this, rad/s (5 deg/s).
@@ -81,6 +83,8 @@ pub struct ModelWatch {
     model: JointModel,
     caveats: Caveats,
     hinge: Option<LiveHinge>,
+    /// The last fit's axes, where the next one starts.
+    last_axes: Option<HingeAxes>,
 }
 
 /// A hinge angle for one pair: flexion (deg), the heading's confidence, and
@@ -138,8 +142,19 @@ impl ModelWatch {
         };
         if due {
             self.next_fit_s = Some(time_s + REFIT_S);
-            let window: Vec<HingeSample> = self.samples.iter().map(|(_, s)| *s).collect();
-            let fit = hinge::fit_axes(&window);
+            let stride = self.samples.len().div_ceil(REFIT_SAMPLES).max(1);
+            let window: Vec<HingeSample> = self
+                .samples
+                .iter()
+                .step_by(stride)
+                .map(|(_, s)| *s)
+                .collect();
+            // The grid of starts once; then on from the last fit's axes.
+            let fit = match self.last_axes {
+                None => hinge::fit_axes(&window),
+                Some(axes) => hinge::refit_axes(&window, axes),
+            };
+            self.last_axes = Some(fit.axes);
             self.decide(&fit, &window);
         }
     }
