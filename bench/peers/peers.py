@@ -35,7 +35,10 @@ def vqf_quats(gyr, acc, ts):
 def main():
     data = np.loadtxt(sys.argv[1], delimiter=",", skiprows=1, ndmin=2)
     t = data[:, 0]
-    ts = float(np.median(np.diff(t)))
+    # The median step's rate to the nearest 5 Hz: qmt's heading correction
+    # needs a rate its own 5 Hz data rate divides (a 90 Hz sensor's whole-ms
+    # steps are 11 and 12 ms, whose median reads 91 Hz; 125 Hz reads 124.99).
+    ts = 1.0 / (5.0 * round(1.0 / float(np.median(np.diff(t))) / 5.0))
     hand_gyr, hand_acc = data[:, 1:4], data[:, 4:7]
     forearm_gyr, forearm_acc = data[:, 7:10], data[:, 10:13]
     q_hand = vqf_quats(hand_gyr, hand_acc, ts)
