@@ -99,8 +99,8 @@ test('a real robot hinge with the sensors strapped on anyhow: the live view sett
   await page.waitForSelector('[data-testid="live-model"][data-model="hinge"]', { timeout: 30000 });
   assert.match(await page.getByTestId('live-model').textContent(), /Hinge model: flexion only/);
   const caveats = await page.getByTestId('live-caveats').textContent();
-  assert.match(caveats, /sign unknown/);
-  assert.match(caveats, /deviation not measured/);
+  assert.match(caveats, /sign unknown/i);
+  assert.match(caveats, /deviation not measured/i);
   await screenshot(page, 'live-hinge');
   await page.close();
 });

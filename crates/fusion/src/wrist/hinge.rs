@@ -583,8 +583,9 @@ pub fn across_axis(axis: DVec3, hint: DVec3) -> DVec3 {
     }
 }
 
-/// The confidence of a heading offset whose standard deviation is
-/// `sigma_rad`: 0.5 at [`CONFIDENT_HEADING_DEG`].
+/// The confidence, 0 to 1, of a heading offset whose variance is
+/// `variance` (rad²): 0.5 where its standard deviation is
+/// [`CONFIDENT_HEADING_DEG`].
 pub fn heading_confidence(variance: f64) -> f64 {
     let ratio = variance / ((CONFIDENT_HEADING_DEG * DEG) * (CONFIDENT_HEADING_DEG * DEG));
     1.0 / (1.0 + ratio)
