@@ -19,6 +19,7 @@ every method is scored the same way. Peers:
   estimated axis (`axis_angle_deg`), its sign and offset undetermined.
 """
 
+import contextlib
 import sys
 
 import numpy as np
@@ -48,9 +49,11 @@ def main():
     # forearm's y (flexion), the second the hand's z (deviation).
     joint = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
     t_uniform = np.arange(len(t)) * ts
-    q_hand_corrected = qmt.headingCorrection(forearm_gyr, hand_gyr, q_forearm, q_hand, t_uniform, joint, None)[0]
-
-    jhat1, jhat2 = qmt.jointAxisEstHingeOlsson(forearm_acc, hand_acc, forearm_gyr, hand_gyr)[:2]
+    # qmt reports its iterations on standard output, which is the table's:
+    # they go to standard error.
+    with contextlib.redirect_stdout(sys.stderr):
+        q_hand_corrected = qmt.headingCorrection(forearm_gyr, hand_gyr, q_forearm, q_hand, t_uniform, joint, None)[0]
+        jhat1, jhat2 = qmt.jointAxisEstHingeOlsson(forearm_acc, hand_acc, forearm_gyr, hand_gyr)[:2]
     j1 = np.asarray(jhat1).reshape(3)
     q_rel = qmt.qmult(qmt.qinv(q_forearm), q_hand_corrected)
     axis_angle = np.rad2deg(np.unwrap(qmt.quatProject(q_rel, j1)["projAngle"]))
