@@ -310,7 +310,10 @@ impl LiveSession {
         for w in outputs {
             self.latest = Some(w.angle);
             self.latest_quality = Some(w.quality);
-            push_window(&mut self.flexion, (w.angle.time_s, w.angle.flexion_deg));
+            // A provisional angle (the joint model still unknown) is not drawn.
+            if self.stream.model() != JointModel::Identifying {
+                push_window(&mut self.flexion, (w.angle.time_s, w.angle.flexion_deg));
+            }
         }
     }
 

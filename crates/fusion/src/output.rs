@@ -62,7 +62,7 @@ impl Caveats {
         [
             (self.mounting_not_identified, "mounting not identified", "mounting not identified: the sensors' placement could not be worked out from this motion, so the angles may be far off; record again with the sensors placed as shown, or move the wrist in both planes"),
             (self.deviation_not_measured, "hinge only: deviation not measured", "hinge only: deviation not measured: the wrist turned in one plane only, so only flexion and extension were measured"),
-            (self.sign_unknown, "sign unknown", "sign unknown: the sensors are not placed as shown, so which way is flexion and where zero lies cannot be told; the range is right, its direction and zero are not known (zero is the trial's start)"),
+            (self.sign_unknown, "sign unknown", "sign unknown: the sensors are not placed as shown, so which way is flexion and where zero lies cannot be told; the range is right, its direction and zero are not known (zero is where the measurement began)"),
             (self.heading_unobservable, "heading unobservable", "heading unobservable: the joint's axis was near vertical, where gravity cannot correct the sensors, so the angle drifts with time"),
         ]
         .into_iter()
