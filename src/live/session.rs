@@ -310,8 +310,8 @@ impl LiveSession {
         for w in outputs {
             self.latest = Some(w.angle);
             self.latest_quality = Some(w.quality);
-            // A provisional angle (the joint model still unknown) is not drawn.
-            if self.stream.model() != JointModel::Identifying {
+            // A provisional angle (the joint still being identified) is not drawn.
+            if !w.quality.identifying {
                 push_window(&mut self.flexion, (w.angle.time_s, w.angle.flexion_deg));
             }
         }

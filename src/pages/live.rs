@@ -17,8 +17,15 @@ pub fn LivePage() -> impl IntoView {
     let dongle = move || snapshot.with(|s| s.dongle);
     let model = move || snapshot.with(|s| s.model);
     let caveats = move || snapshot.with(|s| s.caveats);
-    // While the model is not known, no number is shown.
-    let identifying = move || latest().is_some() && model() == JointModel::Identifying;
+    // While the joint is still being identified, no number is shown.
+    let identifying = move || quality().is_some_and(|q| q.identifying);
+    let model = move || {
+        if identifying() {
+            JointModel::Identifying
+        } else {
+            model()
+        }
+    };
     view! {
         <section class="panel" data-testid="page-live">
             <h2>"Live"</h2>
@@ -69,7 +76,7 @@ pub fn LivePage() -> impl IntoView {
                     {move || latest().map(|_| capitalised(model().describe())).unwrap_or_default()}
                 </span>
                 <ul class="live-caveats" data-testid="live-caveats">
-                    {move || caveats().sentences().map(|(_, sentence)| view! { <li>{capitalised(sentence)}</li> }).collect_view()}
+                    {move || caveats().iter().map(|c| view! { <li>{capitalised(c.sentence())}</li> }).collect_view()}
                 </ul>
             </div>
             <RecordingBar />

@@ -74,14 +74,15 @@ pub fn run(args: &Args) -> Result<()> {
 /// One warning line on standard error for a result the method could not
 /// stand behind in full (the exit status stays 0: the angles are written).
 pub fn warn_caveats(path: &std::path::Path, series: &AngleSeries) {
-    let labels: Vec<&str> = series.caveats.sentences().map(|(label, _)| label).collect();
+    let labels: Vec<&str> = series.caveats.iter().map(|c| c.label()).collect();
     if !labels.is_empty() {
         eprintln!("warning: {}: {}", path.display(), labels.join("; "));
     }
 }
 
 /// `time_s,flexion_deg,deviation_deg`, ms resolution for time, 0.1 mdeg for
-/// angles; from methods that judge their samples, then
+/// angles (empty where not measured, or while the live form is still
+/// identifying the joint); from methods that judge their samples, then
 /// `rest,disturbance,gap,saturation` (0 or 1) and `confidence` (0 to 1).
 pub fn write_csv(series: &AngleSeries, mut out: impl Write) -> std::io::Result<()> {
     let with_quality = series.quality.len() == series.samples.len() && !series.quality.is_empty();
@@ -94,7 +95,10 @@ pub fn write_csv(series: &AngleSeries, mut out: impl Write) -> std::io::Result<(
         writeln!(out, "time_s,flexion_deg,deviation_deg")?;
     }
     for (k, s) in series.samples.iter().enumerate() {
-        if series.caveats.deviation_not_measured {
+        if series.quality.get(k).is_some_and(|q| q.identifying) {
+            // Still identifying the joint: no angle, as the live view shows none.
+            write!(out, "{:.3},,", s.time_s)?;
+        } else if series.caveats.deviation_not_measured {
             write!(out, "{:.3},{:.4},", s.time_s, s.flexion_deg)?;
         } else {
             write!(

@@ -140,12 +140,14 @@ fn roles_can_be_swapped_and_bad_input_fails_with_a_clear_line() {
 }
 
 /// Offset-free RMSE, deg, of an `angles` output against the simulator's
-/// truth file (the output's samples at the truth's nearest earlier time).
+/// truth file (the output's samples at the truth's nearest earlier time;
+/// those without an angle, while the live form identifies the joint, left out).
 fn offset_free_rmse(angles_csv: &str, truth_path: &std::path::Path) -> f64 {
     let truth = rows(&std::fs::read_to_string(truth_path).unwrap());
     let out = rows(angles_csv);
     let errors: Vec<f64> = out
         .iter()
+        .filter(|r| !r[1].is_nan())
         .map(|r| {
             let k = truth.partition_point(|t| t[0] <= r[0]).saturating_sub(1);
             r[1] - truth[k][1]

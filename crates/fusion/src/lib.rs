@@ -31,4 +31,4 @@ pub mod wrist;
 
 pub use input::{Roles, SensorSeries, TwoSensorInput};
 pub use method::{Calibration, Method};
-pub use output::{AngleSample, AngleSeries, Caveats, Quality};
+pub use output::{AngleSample, AngleSeries, Caveat, Caveats, Quality};

@@ -35,45 +35,106 @@ pub struct Quality {
     /// The relative heading is not seen here (the joint's axis near
     /// vertical): the angle rests on the gyroscopes alone and may drift.
     pub heading_unobserved: bool,
+    /// The live form is still finding out how the joint moves: it gives
+    /// no angle here (its number is a placeholder no output shows).
+    pub identifying: bool,
 }
 
-/// What a method could not tell from a whole recording. Each is said in
-/// words ([`Caveats::sentences`]) wherever the recording's angles appear.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Caveats {
+/// One thing a method could not tell from a recording, said in words
+/// ([`Caveat::sentence`]) wherever the recording's angles appear.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Caveat {
     /// Neither the contract's mounting nor any other fits the motion: the
     /// angles are the nominal mounting's, and may be far off.
-    pub mounting_not_identified: bool,
+    MountingNotIdentified,
     /// The joint turned about one axis only (a hinge model was fitted):
     /// deviation is not measured, and its column holds no number.
-    pub deviation_not_measured: bool,
+    DeviationNotMeasured,
     /// The sensors are not mounted as the contract says: which way is
     /// flexion, and where zero lies, cannot come from the data.
-    pub sign_unknown: bool,
+    SignUnknown,
+    /// The sensors sit turned from the contract's mounting, as the motion
+    /// showed: how far each is turned about the joint's own axes (where
+    /// the angles read zero) no motion shows, so the zero is not known.
+    ZeroUnknown,
     /// For much of the recording the joint's axis was near vertical, where
     /// gravity cannot show the sensors' relative heading: the angle rests
     /// on the gyroscopes, and its error grows with time.
+    HeadingUnobservable,
+}
+
+impl Caveat {
+    pub const ALL: [Caveat; 5] = [
+        Caveat::MountingNotIdentified,
+        Caveat::DeviationNotMeasured,
+        Caveat::SignUnknown,
+        Caveat::ZeroUnknown,
+        Caveat::HeadingUnobservable,
+    ];
+
+    /// A short label, as the command line's warning names it.
+    pub fn label(self) -> &'static str {
+        match self {
+            Caveat::MountingNotIdentified => "mounting not identified",
+            Caveat::DeviationNotMeasured => "hinge only: deviation not measured",
+            Caveat::SignUnknown => "sign unknown",
+            Caveat::ZeroUnknown => "zero unknown",
+            Caveat::HeadingUnobservable => "heading unobservable",
+        }
+    }
+
+    /// The label with what it means for the numbers, for a clinician.
+    pub fn sentence(self) -> &'static str {
+        match self {
+            Caveat::MountingNotIdentified => "mounting not identified: the sensors' placement could not be worked out from this motion, so the angles may be far off; record again with the sensors placed as shown, or move the wrist in both planes",
+            Caveat::DeviationNotMeasured => "hinge only: deviation not measured: the wrist turned in one plane only, so only flexion and extension were measured",
+            Caveat::SignUnknown => "sign unknown: the sensors are not placed as shown, so which way is flexion and where zero lies cannot be told; the range is right, its direction and zero are not known (zero is where the measurement began)",
+            Caveat::ZeroUnknown => "zero unknown: the sensors sit turned from the placement shown, so where the wrist reads zero is not known; the range is right, the angles may be offset (a zero calibration sets it)",
+            Caveat::HeadingUnobservable => "heading unobservable: the joint's axis was near vertical, where gravity cannot correct the sensors, so the angle drifts with time",
+        }
+    }
+}
+
+/// What a method could not tell from a whole recording: a set of [`Caveat`]s.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Caveats {
+    pub mounting_not_identified: bool,
+    pub deviation_not_measured: bool,
+    pub sign_unknown: bool,
+    pub zero_unknown: bool,
     pub heading_unobservable: bool,
 }
 
 impl Caveats {
-    /// Each caveat that applies, as a short label and a sentence for a clinician.
-    pub fn sentences(&self) -> impl Iterator<Item = (&'static str, &'static str)> {
-        [
-            (self.mounting_not_identified, "mounting not identified", "mounting not identified: the sensors' placement could not be worked out from this motion, so the angles may be far off; record again with the sensors placed as shown, or move the wrist in both planes"),
-            (self.deviation_not_measured, "hinge only: deviation not measured", "hinge only: deviation not measured: the wrist turned in one plane only, so only flexion and extension were measured"),
-            (self.sign_unknown, "sign unknown", "sign unknown: the sensors are not placed as shown, so which way is flexion and where zero lies cannot be told; the range is right, its direction and zero are not known (zero is where the measurement began)"),
-            (self.heading_unobservable, "heading unobservable", "heading unobservable: the joint's axis was near vertical, where gravity cannot correct the sensors, so the angle drifts with time"),
-        ]
-        .into_iter()
-        .filter(|(applies, _, _)| *applies)
-        .map(|(_, label, sentence)| (label, sentence))
+    /// Whether `caveat` applies.
+    pub fn has(&self, caveat: Caveat) -> bool {
+        match caveat {
+            Caveat::MountingNotIdentified => self.mounting_not_identified,
+            Caveat::DeviationNotMeasured => self.deviation_not_measured,
+            Caveat::SignUnknown => self.sign_unknown,
+            Caveat::ZeroUnknown => self.zero_unknown,
+            Caveat::HeadingUnobservable => self.heading_unobservable,
+        }
+    }
+
+    /// Each caveat that applies, in [`Caveat::ALL`]'s order.
+    pub fn iter(&self) -> impl Iterator<Item = Caveat> + '_ {
+        Caveat::ALL.into_iter().filter(|c| self.has(*c))
     }
 
     pub fn any(&self) -> bool {
-        self.sentences().next().is_some()
+        self.iter().next().is_some()
     }
 }
+
+/// The highest confidence of any sample of a recording whose mounting
+/// could not be identified.
+pub const UNIDENTIFIED_CONFIDENCE: f64 = 0.3;
+
+/// The highest confidence of any sample whose zero is not known
+/// ([`Caveat::ZeroUnknown`]): the angle's changes are right, the angle
+/// itself may be offset, so no sample counts as high.
+pub const ZERO_UNKNOWN_CONFIDENCE: f64 = 0.7;
 
 /// A method's output for a whole trial.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -308,8 +308,12 @@ fn misplaced_sensors_are_corrected_by_the_axis_fit_up_to_the_unseeable_offset() 
         without_fit.rmse_offset_free_deg
     );
     assert_eq!(series.samples.len(), nominal.samples.len());
+    // That constant no motion shows is said, and no sample counts as high.
+    assert!(series.caveats.zero_unknown, "{:?}", series.caveats);
+    assert!(series.quality.iter().all(|q| q.confidence <= 0.7));
     // The streaming form finds the axes as it goes: its later half is as good.
     let streaming = run(&out, Method::BestStreaming, 0.0).0;
+    assert!(streaming.caveats.zero_unknown, "{:?}", streaming.caveats);
     let later: Vec<_> = streaming
         .samples
         .iter()
@@ -470,4 +474,65 @@ fn the_live_form_says_when_the_contracts_mounting_does_not_fit() {
     let mut confidence: Vec<f64> = live.quality.iter().map(|q| q.confidence).collect();
     confidence.sort_by(f64::total_cmp);
     assert!(confidence[confidence.len() / 2] < 0.5);
+}
+
+/// A rig that turns the joint so that the motion shows some of the axes'
+/// directions only: the contract's mounting explains it, so it is kept,
+/// with nothing said and full confidence (the fit's wandering along the
+/// unseen directions is no evidence against it).
+#[test]
+fn a_rig_that_shows_part_of_the_axes_keeps_the_contracts_mounting() {
+    for name in ["pan-tilt-125ms", "butterfly-slow", "fixed-angle-60"] {
+        let out = simulate(name, |_| {});
+        let (series, scores) = run(&out, Method::Best, 0.0);
+        assert!(!series.caveats.any(), "{name}: {:?}", series.caveats);
+        let mut confidence: Vec<f64> = series.quality.iter().map(|q| q.confidence).collect();
+        confidence.sort_by(f64::total_cmp);
+        assert!(confidence[confidence.len() / 2] >= 0.9, "{name}");
+        assert!(scores.rmse_deg <= 1.0, "{name}: {:.2}", scores.rmse_deg);
+    }
+    // A well-placed free wrist: its zero is known.
+    let series = run(&simulate("free-wrist", |_| {}), Method::Best, 0.0).0;
+    assert!(!series.caveats.zero_unknown, "{:?}", series.caveats);
+}
+
+/// Until the live form knows the joint (its model, and for the two-axis
+/// model the axis fit's first verdict on the mounting), it gives no angle;
+/// after that, a sample it calls high (0.8 or more) is within 3 deg of the
+/// truth, the offset that only a pose shows aside.
+#[test]
+fn the_live_form_gives_no_angle_until_it_knows_the_joint() {
+    for name in [
+        "free-wrist-misplaced",
+        "free-wrist-unknown-mounting",
+        "steppers-synchronized",
+    ] {
+        let out = simulate(name, |_| {});
+        let live = run(&out, Method::BestStreaming, 0.0).0;
+        let first = live.quality.first().unwrap();
+        assert!(first.identifying, "{name}");
+        let known = live.quality.iter().position(|q| !q.identifying).unwrap();
+        let known_s = live.samples[known].time_s;
+        assert!(known_s < 30.0, "{name}: identifying until {known_s:.1} s");
+        // Once known, known for good.
+        assert!(
+            live.quality[known..].iter().all(|q| !q.identifying),
+            "{name}"
+        );
+        let shown: Vec<_> = live.samples[known..].to_vec();
+        let whole = score(&shown, &truth_of(&out), 0.0);
+        let high: Vec<_> = live.samples[known..]
+            .iter()
+            .zip(&live.quality[known..])
+            .filter(|(_, q)| q.confidence >= 0.8)
+            .map(|(s, _)| jointlab_fusion::AngleSample {
+                flexion_deg: s.flexion_deg - whole.median_offset_deg,
+                ..*s
+            })
+            .collect();
+        if !high.is_empty() {
+            let high = score(&high, &truth_of(&out), 0.0);
+            assert!(high.rmse_deg <= 3.0, "{name}: {:.2}", high.rmse_deg);
+        }
+    }
 }

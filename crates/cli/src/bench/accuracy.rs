@@ -118,7 +118,7 @@ pub fn run(args: &Args) -> Result<()> {
         .map(|i| wrist::unit_evidence(i, &WristParams::default()))
         .collect();
 
-    println!("| scenario | method | RMSE | max | offset | RMSE offset-free | plateau mean | plateau max | plateaus | RMSE, confidence >= 0.8 | RMSE, confidence < 0.5 | median confidence |");
+    println!("| scenario | method | RMSE | max | offset | RMSE offset-free | plateau mean | plateau max | plateaus | RMSE offset-free, confidence >= 0.8 | RMSE offset-free, confidence < 0.5 | median confidence |");
     println!("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     for (k, (trial, input)) in trials.iter().zip(&inputs).enumerate() {
         let input = input.clone();
@@ -136,7 +136,7 @@ pub fn run(args: &Args) -> Result<()> {
             (Method::BestAnyMounting, Calibration::default()),
         ];
         for (method, calibration) in runs {
-            let series = method.run_calibrated(&input, &calibration);
+            let (series, identifying) = shown(method.run_calibrated(&input, &calibration));
             // An unknown mounting leaves the flexion axis's sign and zero unknown.
             let sign_free = method == Method::BestAnyMounting || series.caveats.sign_unknown;
             let s = if sign_free {
@@ -144,11 +144,12 @@ pub fn run(args: &Args) -> Result<()> {
             } else {
                 score(&series.samples, &trial.truth, trial.min_plateau_s)
             };
-            let label = if sign_free {
+            let mut label = if sign_free {
                 format!("{} (sign and offset aside)", method.name())
             } else {
                 method.name().to_owned()
             };
+            label.push_str(&identifying);
             print_row(&trial.name, &label, &s);
             println!("{}", by_confidence(&series, &trial.truth, sign_free));
             if args.detail {
@@ -160,14 +161,15 @@ pub fn run(args: &Args) -> Result<()> {
         let history = history_of(&trials, &evidence, trial.units.as_ref(), Some(k));
         if history[0].trials > 0 {
             for method in [Method::Best, Method::BestStreaming, Method::BestAnyMounting] {
-                let series = method.run_with_history(&input, &Calibration::default(), &history);
+                let (series, identifying) =
+                    shown(method.run_with_history(&input, &Calibration::default(), &history));
                 let s = if method == Method::BestAnyMounting || series.caveats.sign_unknown {
                     score_either_sign(&series.samples, &trial.truth, trial.min_plateau_s)
                 } else {
                     score(&series.samples, &trial.truth, trial.min_plateau_s)
                 };
                 let label = format!(
-                    "{} (units' history: {} other trials)",
+                    "{} (units' history: {} other trials){identifying}",
                     method.name(),
                     history[0].trials
                 );
@@ -292,10 +294,43 @@ fn print_row(name: &str, method: &str, s: &Scores) {
     );
 }
 
-/// The RMSE of the samples with confidence at least 0.8 and under 0.5
-/// (the same offset and sign as the whole series' score), and the median
-/// confidence: whether the confidence predicts the error. Blank cells for
-/// a method that does not judge its samples.
+/// The samples a method gives an angle for (not those of a live form still
+/// identifying the joint), and, when it withheld some, a label's note of
+/// how long.
+fn shown(series: AngleSeries) -> (AngleSeries, String) {
+    if !series.quality.iter().any(|q| q.identifying) {
+        return (series, String::new());
+    }
+    let withheld_s: f64 = series
+        .samples
+        .iter()
+        .zip(&series.quality)
+        .filter(|(_, q)| q.identifying)
+        .map(|(s, _)| s.time_s)
+        .fold(0.0, f64::max);
+    let (samples, quality) = series
+        .samples
+        .iter()
+        .zip(&series.quality)
+        .filter(|(_, q)| !q.identifying)
+        .map(|(s, q)| (*s, *q))
+        .unzip();
+    let note = format!(" (no angle while identifying, to {withheld_s:.1} s)");
+    (
+        AngleSeries {
+            samples,
+            quality,
+            caveats: series.caveats,
+        },
+        note,
+    )
+}
+
+/// The offset-free RMSE of the samples with confidence at least 0.8 and
+/// under 0.5 (each with the whole series' offset and sign taken out: a
+/// constant that only a pose can show is not the confidence's to
+/// predict), and the median confidence: whether the confidence predicts
+/// the error. Blank cells for a method that does not judge its samples.
 fn by_confidence(series: &AngleSeries, truth: &[TruthSample], sign_free: bool) -> String {
     if series.quality.len() != series.samples.len() || series.quality.is_empty() {
         return "  |  |  |".to_owned();
@@ -317,12 +352,7 @@ fn by_confidence(series: &AngleSeries, truth: &[TruthSample], sign_free: bool) -
             .zip(&series.quality)
             .filter(|(_, q)| keep(q.confidence))
             .map(|(s, _)| AngleSample {
-                flexion_deg: sign * s.flexion_deg
-                    - if sign_free {
-                        whole.median_offset_deg
-                    } else {
-                        0.0
-                    },
+                flexion_deg: sign * s.flexion_deg - whole.median_offset_deg,
                 ..*s
             })
             .collect();

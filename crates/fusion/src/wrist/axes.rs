@@ -50,6 +50,9 @@ pub struct AxisEstimate {
     pub excitation: f64,
     /// Samples used.
     pub samples: usize,
+    /// The axes' information (Gauss-Newton's curvature, the heading's
+    /// knots eliminated) at the fit, in the tangent planes of [`tangents`].
+    information: DMat4,
 }
 
 /// Settings of the fit.
@@ -183,6 +186,7 @@ impl AxisFit {
             excitation,
             ambiguous: false,
             samples: self.samples.len(),
+            information: self.schur,
         }
     }
 }
@@ -267,6 +271,31 @@ impl AxisEstimate {
         } else {
             Some("the motion does not fit a two-axis joint")
         }
+    }
+
+    /// The residual, deg, that `other` would leave on this fit's samples,
+    /// to second order: the fit's own plus the curvature along the turn
+    /// from this fit's axes to `other`'s (the heading's knots free). A
+    /// turn along a direction the motion does not show costs nothing, so
+    /// a mounting the motion cannot tell from the fit's reads as well.
+    pub fn residual_at(&self, other: Mounting) -> f64 {
+        let n = self.samples.max(1) as f64;
+        let turn = |from: DVec3, to: DVec3| {
+            // Either sign of an axis is the same axis.
+            let to = if from.dot(to) < 0.0 { -to } else { to };
+            let (u, v) = tangents(from);
+            let w = from.cross(to);
+            let angle = libm::atan2(w.length(), from.dot(to));
+            let along = to - from * from.dot(to);
+            let along = along.normalize_or_zero() * angle;
+            DVec2::new(along.dot(u), along.dot(v))
+        };
+        let a = turn(self.mounting.flexion_axis(), other.flexion_axis());
+        let b = turn(self.mounting.deviation_axis(), other.deviation_axis());
+        let d = DVec4::new(a.x, a.y, b.x, b.y);
+        let rms = libm::sin(self.residual_deg.to_radians());
+        let squared = rms * rms * n + d.dot(self.information * d).max(0.0);
+        libm::asin(libm::sqrt(squared / n).min(1.0)).to_degrees()
     }
 
     /// Both axes within `tolerance_deg` of `other`'s, either sign.

@@ -120,6 +120,7 @@ impl Combiner {
                 saturation: hand.saturated || forearm.saturated,
                 confidence: hand.confidence * forearm.confidence * self.heading.confidence(),
                 heading_unobserved: false,
+                identifying: false,
             },
         }
     }

@@ -5,6 +5,11 @@
 
 use glam::{DQuat, DVec3};
 
+/// The axes' largest turn from the contract's that leaves the zero known,
+/// deg: about the spread of the axis fit on a well-placed free wrist
+/// (0.1 to 0.5 deg on the simulator, 1 to 3 deg on real shafts).
+pub const ZERO_KNOWN_WITHIN_DEG: f64 = 3.0;
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mounting {
     /// The hand's joint frame to the hand sensor's frame.
@@ -35,6 +40,23 @@ impl Mounting {
             forearm: DQuat::from_rotation_arc(DVec3::Y, flexion_axis_in_forearm.normalize()),
             hand: DQuat::from_rotation_arc(DVec3::Z, deviation_axis_in_hand.normalize()),
         }
+    }
+
+    /// How far the axes lie from the contract's, deg: the larger of the
+    /// flexion axis's turn in the forearm sensor and the deviation axis's
+    /// in the hand sensor (a turn about an axis does not count: no
+    /// motion shows it).
+    pub fn turned_from_nominal_deg(&self) -> f64 {
+        let turn = |axis: DVec3, nominal: DVec3| axis.angle_between(nominal).to_degrees();
+        turn(self.flexion_axis(), DVec3::Y).max(turn(self.deviation_axis(), DVec3::Z))
+    }
+
+    /// Whether the zero of the angles is known: the axes lie within
+    /// [`ZERO_KNOWN_WITHIN_DEG`] of the contract's. Sensors the motion
+    /// shows turned further are taken to be turned about the axes as much,
+    /// which no motion shows and which offsets the angles by as much.
+    pub fn zero_known(&self) -> bool {
+        self.turned_from_nominal_deg() <= ZERO_KNOWN_WITHIN_DEG
     }
 
     /// The flexion axis in the forearm sensor's frame.

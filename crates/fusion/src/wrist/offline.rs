@@ -28,7 +28,9 @@ use super::watch::NOMINAL_WITHIN_DEG;
 use super::WristParams;
 use crate::angles::wrap_180;
 use crate::input::{SensorSeries, StreamSample, TwoSensorInput};
-use crate::output::{AngleSample, AngleSeries, Caveats, Quality};
+use crate::output::{
+    AngleSample, AngleSeries, Caveats, Quality, UNIDENTIFIED_CONFIDENCE, ZERO_UNKNOWN_CONFIDENCE,
+};
 use crate::vqf::VqfParams;
 use alloc::vec::Vec;
 use glam::{DQuat, DVec3};
@@ -158,15 +160,20 @@ pub fn run_with_history(
         AxisSearch::None => None,
         AxisSearch::Nominal => {
             let nominal = refine_axes(&forward_pairs, params, Mounting::NOMINAL);
-            // The contract's mounting fits when the fit from it converged on
-            // a universal joint, whether or not the motion pinned its axes.
+            // The contract's mounting fits when the motion pinned axes near
+            // it, or, where it pinned some directions only, when the
+            // contract's axes explain the motion as well as a universal
+            // joint must (the fit's drift along unseen directions is no
+            // evidence against them).
             let near = |axis: DVec3, nominal: DVec3| {
                 axis.dot(nominal).abs() >= libm::cos(NOMINAL_WITHIN_DEG.to_radians())
             };
-            let fits = (nominal.identified
-                || nominal.residual_deg <= AxisParams::default().max_residual_deg)
-                && near(nominal.mounting.flexion_axis(), DVec3::Y)
-                && near(nominal.mounting.deviation_axis(), DVec3::Z);
+            let fits = if nominal.identified {
+                near(nominal.mounting.flexion_axis(), DVec3::Y)
+                    && near(nominal.mounting.deviation_axis(), DVec3::Z)
+            } else {
+                nominal.residual_at(Mounting::NOMINAL) <= AxisParams::default().max_residual_deg
+            };
             if fits || hinge.is_hinge() {
                 Some(nominal)
             } else {
@@ -189,18 +196,20 @@ pub fn run_with_history(
     let mut backward = combine_all(&backward_pairs, params, mounting, primed);
     backward.reverse();
     let mut series = blend(&forward, &backward);
-    if caveats.mounting_not_identified {
-        for q in &mut series.quality {
-            q.confidence = q.confidence.min(UNIDENTIFIED_CONFIDENCE);
-        }
+    caveats.zero_unknown = !caveats.sign_unknown && !mounting.zero_known();
+    let most = if caveats.mounting_not_identified {
+        UNIDENTIFIED_CONFIDENCE
+    } else if caveats.zero_unknown {
+        ZERO_UNKNOWN_CONFIDENCE
+    } else {
+        1.0
+    };
+    for q in &mut series.quality {
+        q.confidence = q.confidence.min(most);
     }
     series.caveats = caveats;
     (series, fit)
 }
-
-/// The highest confidence of any sample of a recording whose mounting
-/// could not be identified.
-pub const UNIDENTIFIED_CONFIDENCE: f64 = 0.3;
 
 /// Pairs the hinge fit takes at most (about one every 100 ms of a 10-minute trial).
 const HINGE_FIT_SAMPLES: usize = 6000;
@@ -304,7 +313,7 @@ fn hinge_series(
         deviation_not_measured: true,
         sign_unknown: !model.near_nominal,
         heading_unobservable: model.vertical,
-        mounting_not_identified: false,
+        ..Caveats::default()
     };
     series
 }
@@ -399,6 +408,7 @@ fn hinge_pass(
                         * f.confidence
                         * hinge::heading_confidence(variance_at(k)),
                     heading_unobserved: (f.orientation * axes.forearm).z.abs() >= vertical_z,
+                    identifying: false,
                 },
             }
         })

@@ -21,6 +21,10 @@ const MAX_FROM_NOMINAL_DEG: f64 = 35.0;
 /// were never adopted at 3; the nominal-distance check above still guards.
 const MAX_RESIDUAL_DEG: f64 = 4.5;
 
+/// The fewest samples (10 s of confident motion) whose fit says whether
+/// the mounting in use fits.
+const MIN_SAMPLES: usize = 100;
+
 #[derive(Clone, Debug)]
 pub struct AxisRefit {
     samples: VecDeque<AxisSample>,
@@ -82,7 +86,8 @@ impl AxisRefit {
                 return None;
             }
             let result = fit.result();
-            let moved_meanwhile = *started_from != current;
+            let started_from = *started_from;
+            let moved_meanwhile = started_from != current;
             self.fit = None;
             let plausible = |axis: glam::DVec3, nominal: glam::DVec3| {
                 axis.angle_between(nominal).to_degrees() < MAX_FROM_NOMINAL_DEG
@@ -92,10 +97,17 @@ impl AxisRefit {
             // far from it (unexcited directions may wander: no matter).
             let near = plausible(result.mounting.flexion_axis(), glam::DVec3::Y)
                 && plausible(result.mounting.deviation_axis(), glam::DVec3::Z);
-            self.fits = Some(
-                result.samples < 100
-                    || (result.residual_deg <= MAX_RESIDUAL_DEG && (!result.identified || near)),
-            );
+            // Where the motion pinned some directions only, the mounting in
+            // use fits when it explains the motion as well as the fit does
+            // along them ([`super::axes::AxisEstimate::residual_at`]).
+            // Too few samples give no verdict yet.
+            if result.samples >= MIN_SAMPLES {
+                self.fits = Some(if result.identified {
+                    result.residual_deg <= MAX_RESIDUAL_DEG && near
+                } else {
+                    result.residual_at(started_from) <= MAX_RESIDUAL_DEG
+                });
+            }
             // A mounting set meanwhile by someone else wins.
             return (result.identified
                 && !moved_meanwhile
@@ -103,8 +115,12 @@ impl AxisRefit {
                 && plausible(result.mounting.deviation_axis(), glam::DVec3::Z))
             .then_some(result.mounting);
         }
-        let due = *self.next_fit_s.get_or_insert(sample.time_s + self.every_s);
-        if sample.time_s < due {
+        // The first fit as soon as the window can give a verdict; then on schedule.
+        let due = match self.next_fit_s {
+            None => self.samples.len() >= MIN_SAMPLES,
+            Some(t) => sample.time_s >= t,
+        };
+        if !due {
             return None;
         }
         self.next_fit_s = Some(sample.time_s + self.every_s);

@@ -7,14 +7,15 @@
 use super::axes::AxisSample;
 use super::combine::{Combiner, ForearmAt};
 use super::mounting::Mounting;
-use super::offline::UNIDENTIFIED_CONFIDENCE;
 use super::refit::AxisRefit;
 use super::selfcal::SelfCalibration;
 use super::sensor::{SensorEstimate, SensorTracker};
 use super::watch::{JointModel, ModelWatch, IDENTIFYING_CONFIDENCE};
 use super::WristParams;
 use crate::input::StreamSample;
-use crate::output::{AngleSample, Caveats, Quality};
+use crate::output::{
+    AngleSample, Caveats, Quality, UNIDENTIFIED_CONFIDENCE, ZERO_UNKNOWN_CONFIDENCE,
+};
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
 use glam::DQuat;
@@ -45,6 +46,9 @@ pub struct WristStream {
     refit: Option<AxisRefit>,
     /// Which joint model the angles follow ([`super::watch`]).
     watch: ModelWatch,
+    /// The refit turned the mounting from the contract's further than
+    /// leaves the zero known ([`Mounting::zero_known`]).
+    zero_unknown: bool,
     scratch: Vec<SensorEstimate>,
 }
 
@@ -70,6 +74,7 @@ impl WristStream {
             combiner: Combiner::new(params, mounting),
             refit: None,
             watch: ModelWatch::default(),
+            zero_unknown: false,
             scratch: Vec::new(),
         }
     }
@@ -154,13 +159,31 @@ impl WristStream {
                 && !self.watch.caveats().deviation_not_measured
                 && self.refit.as_ref().and_then(|r| r.mounting_fits()) == Some(false);
             self.watch.set_mounting_not_identified(unfit);
+            self.zero_unknown = self.refit.is_some()
+                && self.watch.model() == JointModel::Wrist
+                && !self.watch.caveats().deviation_not_measured
+                && !self.combiner.mounting().zero_known();
             if unfit {
                 sample.quality.confidence = sample.quality.confidence.min(UNIDENTIFIED_CONFIDENCE);
+            } else if self.zero_unknown {
+                sample.quality.confidence = sample.quality.confidence.min(ZERO_UNKNOWN_CONFIDENCE);
+            }
+            // The two-axis model gives no angle before the first axis fit's
+            // verdict on the mounting.
+            let awaiting_axes = self.watch.model() == JointModel::Wrist
+                && self
+                    .refit
+                    .as_ref()
+                    .is_some_and(|r| r.mounting_fits().is_none());
+            if awaiting_axes {
+                sample.quality.confidence = sample.quality.confidence.min(IDENTIFYING_CONFIDENCE);
+                sample.quality.identifying = true;
             }
             match self.watch.model() {
                 JointModel::Identifying => {
                     sample.quality.confidence =
                         sample.quality.confidence.min(IDENTIFYING_CONFIDENCE);
+                    sample.quality.identifying = true;
                 }
                 JointModel::Wrist => {}
                 JointModel::Hinge => {
@@ -184,7 +207,10 @@ impl WristStream {
 
     /// What the stream cannot tell, as far as its model knows now.
     pub fn caveats(&self) -> Caveats {
-        self.watch.caveats()
+        Caveats {
+            zero_unknown: self.zero_unknown,
+            ..self.watch.caveats()
+        }
     }
 
     /// Offers a confident pair to the axis fit; adopts what it finds.

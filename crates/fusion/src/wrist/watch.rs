@@ -85,6 +85,8 @@ pub struct ModelWatch {
     hinge: Option<LiveHinge>,
     /// The last fit's axes, where the next one starts.
     last_axes: Option<HingeAxes>,
+    /// The first pair's time, ms: a heading never read has drifted since.
+    first_ms: Option<f64>,
 }
 
 /// A hinge angle for one pair: flexion (deg), the heading's confidence, and
@@ -115,6 +117,7 @@ impl ModelWatch {
     /// Takes one pair; refits when due. The model may change here.
     pub fn observe(&mut self, hand: &SensorEstimate, forearm: &ForearmAt) {
         let time_s = hand.own_ms / 1000.0;
+        self.first_ms.get_or_insert(hand.own_ms);
         if self
             .samples
             .back()
@@ -190,7 +193,7 @@ impl ModelWatch {
             deviation_not_measured: true,
             sign_unknown: !near_nominal,
             heading_unobservable: vertical,
-            mounting_not_identified: false,
+            ..Caveats::default()
         };
         if near_nominal && !vertical {
             self.model = JointModel::Wrist;
@@ -213,7 +216,8 @@ impl ModelWatch {
                 reference: None,
                 unwrap: Unwrapper::default(),
                 last_ms: None,
-                unread_since_ms: None,
+                // Unread from the start of the stream, not of this model.
+                unread_since_ms: self.first_ms,
                 carried_deg: carried_deg.filter(|_| !near_nominal),
                 offset_deg: 0.0,
                 last_deg: None,

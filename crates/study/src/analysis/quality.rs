@@ -3,7 +3,7 @@
 
 use super::clock;
 use crate::model::Trial;
-use jointlab_fusion::{AngleSeries, Caveats, SensorSeries, TwoSensorInput};
+use jointlab_fusion::{AngleSeries, Caveat, SensorSeries, TwoSensorInput};
 
 /// Counts at or beyond this magnitude are taken as a saturated gyroscope.
 pub const SATURATION_COUNTS: f64 = 32_700.0;
@@ -24,11 +24,8 @@ pub enum FlagKind {
     Slip,
     Short,
     Interrupted,
-    /// What the method could not tell from the recording ([`jointlab_fusion::Caveats`]).
-    MountingNotIdentified,
-    DeviationNotMeasured,
-    SignUnknown,
-    HeadingUnobservable,
+    /// What the method could not tell from the recording.
+    Caveat(Caveat),
 }
 
 impl FlagKind {
@@ -40,10 +37,11 @@ impl FlagKind {
             FlagKind::Slip => "slip",
             FlagKind::Short => "short",
             FlagKind::Interrupted => "interrupted",
-            FlagKind::MountingNotIdentified => "mounting",
-            FlagKind::DeviationNotMeasured => "hinge",
-            FlagKind::SignUnknown => "sign",
-            FlagKind::HeadingUnobservable => "heading",
+            FlagKind::Caveat(Caveat::MountingNotIdentified) => "mounting",
+            FlagKind::Caveat(Caveat::DeviationNotMeasured) => "hinge",
+            FlagKind::Caveat(Caveat::SignUnknown) => "sign",
+            FlagKind::Caveat(Caveat::ZeroUnknown) => "zero",
+            FlagKind::Caveat(Caveat::HeadingUnobservable) => "heading",
         }
     }
 }
@@ -72,24 +70,12 @@ pub fn flags(trial: Option<&Trial>, input: &TwoSensorInput, series: &AngleSeries
             format!("only {duration_s:.1} s long: the methods settle over the first 4 s, so the angles may not be trustworthy"),
         ));
     }
-    let c = series.caveats;
-    for (applies, kind) in [
-        (c.mounting_not_identified, FlagKind::MountingNotIdentified),
-        (c.deviation_not_measured, FlagKind::DeviationNotMeasured),
-        (c.sign_unknown, FlagKind::SignUnknown),
-        (c.heading_unobservable, FlagKind::HeadingUnobservable),
-    ] {
-        if applies {
-            let one = Caveats {
-                mounting_not_identified: kind == FlagKind::MountingNotIdentified,
-                deviation_not_measured: kind == FlagKind::DeviationNotMeasured,
-                sign_unknown: kind == FlagKind::SignUnknown,
-                heading_unobservable: kind == FlagKind::HeadingUnobservable,
-            };
-            if let Some((_, sentence)) = one.sentences().next() {
-                out.push(flag(kind, None, sentence.to_owned()));
-            }
-        }
+    for caveat in series.caveats.iter() {
+        out.push(flag(
+            FlagKind::Caveat(caveat),
+            None,
+            caveat.sentence().to_owned(),
+        ));
     }
     if let Some(t) = trial {
         if t.was_interrupted {

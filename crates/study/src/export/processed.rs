@@ -32,7 +32,7 @@ pub fn processed_csv(
     let _ = writeln!(out, "# units={UNITS}");
     // What the method could not tell, one line each; an empty deviation
     // cell is a deviation not measured.
-    for (_, sentence) in series.caveats.sentences() {
+    for sentence in series.caveats.iter().map(|c| c.sentence()) {
         let _ = writeln!(out, "# caveat={sentence}");
     }
     out.push_str("time_s,flexion_deg,deviation_deg\n");

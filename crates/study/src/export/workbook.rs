@@ -44,7 +44,7 @@ pub fn workbook(
         sheet.write_string(1, 0, format!("method {method_name}"))?;
         sheet.write_string(2, 0, CONVENTION)?;
         sheet.write_string(3, 0, UNITS)?;
-        let caveats: Vec<&str> = series.caveats.sentences().map(|(_, s)| s).collect();
+        let caveats: Vec<&str> = series.caveats.iter().map(|c| c.sentence()).collect();
         if !caveats.is_empty() {
             sheet.write_string(4, 0, caveats.join(" / "))?;
         }
