@@ -1,6 +1,6 @@
 //! The app shell: header, navigation, and the current page.
 
-use crate::components::{AboutPanel, NavBar, Page, UpdateBanner};
+use crate::components::{AboutPanel, NavBar, Page, RecordingBanner, UpdateBanner};
 use crate::live::controller::LiveController;
 use crate::pages::{
     calibrate::CalibratePage, live::LivePage, patients::PatientsPage, settings::SettingsPage,
@@ -28,6 +28,7 @@ pub fn App() -> impl IntoView {
             <NavBar page set_page />
         </header>
         <UpdateBanner />
+        <RecordingBanner />
         <main class="app-main">
             {move || match page.get() {
                 Page::Patients => view! { <PatientsPage /> }.into_any(),

@@ -207,6 +207,23 @@ pub fn draw_legend(
     }
 }
 
+/// Each marker's label beside the top of its line, in three staggered rows
+/// so neighbours do not overwrite each other.
+pub fn draw_marker_labels(
+    ctx: &CanvasRenderingContext2d,
+    area: &PlotArea,
+    markers: &[&(f64, String)],
+) {
+    ctx.set_fill_style_str("#8a5300");
+    ctx.set_text_align("left");
+    ctx.set_text_baseline("top");
+    let top = area.px_y(area.y.end);
+    for (k, (at_s, label)) in markers.iter().enumerate() {
+        let row = (k % 3) as f64;
+        let _ = ctx.fill_text(label, area.px_x(*at_s) + 3.0, top + 2.0 + row * 13.0);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -10,7 +10,7 @@ use jointlab_study::MarkerKind;
 use leptos::prelude::*;
 
 /// `mm:ss` (or `-ss` during the countdown).
-fn clock(seconds: f64) -> String {
+pub(super) fn clock(seconds: f64) -> String {
     if seconds < 0.0 {
         return format!("-{:.0}", (-seconds).ceil());
     }
@@ -29,7 +29,7 @@ pub fn RecordingBar() -> impl IntoView {
     let (event_text, set_event_text) = signal(String::new());
     let busy = move || rec.state.get() != RecordingState::Idle;
     let recording = move || matches!(rec.state.get(), RecordingState::Recording { .. });
-    let (markers, set_markers) = signal(0usize);
+    let markers = rec.markers;
 
     let elsewhere = rec.recording_elsewhere;
     let start = move |_| {
@@ -39,9 +39,15 @@ pub fn RecordingBar() -> impl IntoView {
             )));
             return;
         }
-        let Some(patient_id) = study.selected.get_untracked() else {
+        let known = |id: u32| {
+            study
+                .patients
+                .with_untracked(|p| p.iter().any(|p| p.id == Some(id)))
+        };
+        let Some(patient_id) = rec.patient.get_untracked().filter(|&id| known(id)) else {
             rec.message.set(Some(
-                "Choose a patient first (or create one on the Patients page).".into(),
+                "Choose the patient this trial is for first (or create one on the Patients page)."
+                    .into(),
             ));
             return;
         };
@@ -70,21 +76,18 @@ pub fn RecordingBar() -> impl IntoView {
                 .filter(|r| s.sensor(r.hand).is_some() && s.sensor(r.forearm).is_some())
                 .or(s.roles)
         });
-        set_markers.set(0);
         rec.record(
             TrialRequest {
                 patient_id,
                 trial_type,
                 roles,
                 source: source.into(),
+                zero_offset_deg: live.zero_here_deg.get_untracked(),
             },
             countdown_s.get_untracked(),
         );
     };
-    let mark = move |kind: MarkerKind, text: String| {
-        rec.mark(kind, &text);
-        set_markers.set(rec.marker_count());
-    };
+    let mark = move |kind: MarkerKind, text: String| rec.mark(kind, &text);
     // Marker keys, unless the user is typing in a field.
     let keys = window_event_listener(leptos::ev::keydown, move |e| {
         if !matches!(rec.state.get_untracked(), RecordingState::Recording { .. }) || e.repeat() {
@@ -114,7 +117,7 @@ pub fn RecordingBar() -> impl IntoView {
                 </p>
             </Show>
             <div class="toolbar">
-                <PatientSelect testid="record-patient" disabled=Signal::derive(busy) />
+                <PatientSelect testid="record-patient" value=rec.patient on_choose=move |id| rec.patient.set(id) disabled=Signal::derive(busy) />
                 <label>
                     "Trial type "
                     <select data-testid="record-type" disabled=busy on:change=move |e| trial_type.set(event_target_value(&e))>

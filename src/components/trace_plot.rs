@@ -19,8 +19,8 @@ pub struct Trace {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PlotData {
     pub traces: Vec<Trace>,
-    /// Vertical lines at these times, s.
-    pub markers: Vec<f64>,
+    /// Vertical lines at these times, s, each labelled at its top.
+    pub markers: Vec<(f64, String)>,
     /// The window, s.
     pub from_s: f64,
     pub to_s: f64,
@@ -96,9 +96,14 @@ fn draw(canvas: &web_sys::HtmlCanvasElement, d: &PlotData) {
         x_grid: true,
     };
     plot_frame::draw_grid(&ctx, &area, &frame);
-    for &m in d.markers.iter().filter(|&&m| m >= from && m <= to) {
+    let shown: Vec<&(f64, String)> = d
+        .markers
+        .iter()
+        .filter(|(m, _)| *m >= from && *m <= to)
+        .collect();
+    for (m, _) in &shown {
         let _ = chart.draw_series(LineSeries::new(
-            [(m, lo - pad), (m, hi + pad)],
+            [(*m, lo - pad), (*m, hi + pad)],
             RGBColor(240, 165, 0).stroke_width(1),
         ));
     }
@@ -113,6 +118,7 @@ fn draw(canvas: &web_sys::HtmlCanvasElement, d: &PlotData) {
     }
     let _ = root.present();
     plot_frame::draw_axes(&ctx, &area, &frame);
+    plot_frame::draw_marker_labels(&ctx, &area, &shown);
     let legend: Vec<_> = d
         .traces
         .iter()

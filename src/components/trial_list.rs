@@ -68,6 +68,7 @@ fn TrialRow(trial: Trial, disclosure: ReadSignal<Disclosure>) -> impl IntoView {
         .collect::<Vec<_>>()
         .join("; ");
     let interrupted = trial.status == TrialStatus::Interrupted;
+    let recording = trial.status == TrialStatus::Recording;
     let (t1, t2, t3, t4) = (trial.clone(), trial.clone(), trial.clone(), trial.clone());
     view! {
         <tr data-testid=format!("trial-{id}") data-status=trial.status.label() data-samples=trial.samples.to_string()>
@@ -100,9 +101,12 @@ fn TrialRow(trial: Trial, disclosure: ReadSignal<Disclosure>) -> impl IntoView {
                     } }>"Resume"</button>
                     <button type="button" data-testid="trial-close" on:click={ let t = t4.clone(); move |_| rec.close(t.clone()) }>"Close"</button>
                 </Show>
+                <Show when=move || recording>
+                    <span class="muted" data-testid="trial-recording-note">"Being recorded: stop it to change or delete it"</span>
+                </Show>
                 <Show
-                    when=move || confirming.get()
-                    fallback=move || view! { <button type="button" data-testid="trial-delete" on:click=move |_| set_confirming.set(true)>"Delete"</button> }
+                    when=move || confirming.get() && !recording
+                    fallback=move || view! { <Show when=move || !recording><button type="button" class="danger" data-testid="trial-delete" on:click=move |_| set_confirming.set(true)>"Delete"</button></Show> }
                 >
                     <span role="alert">"Delete this trial and its data? "</span>
                     <button type="button" data-testid="trial-delete-confirm" on:click=move |_| study.delete_trial(id)>"Yes, delete"</button>

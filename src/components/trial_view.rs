@@ -111,7 +111,7 @@ pub fn TrialView(trial: Trial) -> impl IntoView {
             })
         })
     });
-    let markers: Vec<f64> = trial.markers.iter().map(|m| m.at_s).collect();
+    let markers: Vec<(f64, String)> = trial.markers.iter().map(|m| (m.at_s, m.label())).collect();
     let main_plot = Signal::derive(move || {
         let (from_s, to_s) = window.get();
         analysis.with(|a| match a {
@@ -219,7 +219,16 @@ pub fn TrialView(trial: Trial) -> impl IntoView {
                 <span data-testid="plot-window">{move || { let (a, b) = window.get(); format!("{} to {}", clock(a), clock(b)) }}</span>
                 <button type="button" data-testid="print-report" on:click=move |_| { let _ = web_sys::window().map(|w| w.print()); }>"Print report"</button>
             </div>
-            <TracePlot data=main_plot label="Flexion over time with each sensor's own angle; marker lines in orange" />
+            <TracePlot data=main_plot label="Flexion over time with each sensor's own angle; marker lines in orange, labelled" />
+            <section class="report-notes" data-testid="trial-notes-and-markers">
+                <h4>"Notes and markers"</h4>
+                <p data-testid="trial-notes">{if trial.notes.trim().is_empty() { "No notes.".to_string() } else { trial.notes.clone() }}</p>
+                <ul data-testid="marker-list">
+                    {if trial.markers.is_empty() { view! { <li>"No markers."</li> }.into_any() } else {
+                        trial.markers.iter().map(|m| view! { <li data-testid="marker-item" data-at-s=format!("{:.3}", m.at_s) data-kind=m.kind.label()>{m.describe()}</li> }).collect_view().into_any()
+                    }}
+                </ul>
+            </section>
             <Show when=move || report.with(Option::is_some) fallback=|| view! { <p class="muted">"Processing…"</p> }>
                 {move || report.get().map(|r| {
                     let rom = r.rom.clone();

@@ -43,6 +43,12 @@ pub struct LiveController {
     /// A plain-words message about the connection, if any.
     pub message: RwSignal<Option<String>>,
     pub baud: RwSignal<u32>,
+    /// The zero set with "Zero here", deg (after the table offset): it
+    /// replaces the pair's saved zero calibration, live and in the next
+    /// trials, until cleared or the pair changes.
+    pub zero_here_deg: RwSignal<Option<f64>>,
+    /// The pair's table offset and zero now taken off the live flexion, deg.
+    pub offsets_deg: RwSignal<(f64, f64)>,
     /// Packets go here too, for the trial being recorded.
     recording: RecordingController,
 }
@@ -81,6 +87,8 @@ impl LiveController {
             source: RwSignal::new(Source::None),
             message: RwSignal::new(None),
             baud: RwSignal::new(serial::DEFAULT_BAUD),
+            zero_here_deg: RwSignal::new(None),
+            offsets_deg: RwSignal::new((0.0, 0.0)),
             recording,
         };
         let handle = set_interval_with_handle(
@@ -108,7 +116,46 @@ impl LiveController {
                 .session
                 .update_value(|s| s.set_unit_history(history));
         });
+        // The pair's saved table and zero calibrations (or the zero set here)
+        // apply to the live number, as they will to the stored trial.
+        let calibrations = recording.study().calibrations;
+        let pair = Memo::new(move |_| controller.snapshot.with(|s| s.roles));
+        Effect::new(move |previous: Option<Option<Roles>>| {
+            let roles = pair.get();
+            if previous.is_some_and(|p| p != roles) {
+                controller.zero_here_deg.set(None);
+            }
+            roles
+        });
+        Effect::new(move |_| {
+            let (table, saved_zero) = match pair.get() {
+                Some(r) => calibrations.with(|c| {
+                    jointlab_study::CalibrationRecord::offsets_for(
+                        c,
+                        &r.hand.to_string(),
+                        &r.forearm.to_string(),
+                    )
+                }),
+                None => (0.0, 0.0),
+            };
+            let zero = controller.zero_here_deg.get().unwrap_or(saved_zero);
+            controller.offsets_deg.set((table, zero));
+            controller
+                .session
+                .update_value(|s| s.set_flexion_offset_deg(table + zero));
+        });
         controller
+    }
+
+    /// "Zero here": the flexion shown now becomes the zero (after the
+    /// pair's table offset); `None` when there is no angle to take.
+    pub fn zero_here(&self) -> Option<f64> {
+        let (table, zero) = self.offsets_deg.get_untracked();
+        let shown = self.snapshot.with_untracked(|s| s.latest)?.flexion_deg;
+        // What the method read, less the table offset.
+        let new_zero = shown + table + zero - table;
+        self.zero_here_deg.set(Some(new_zero));
+        Some(new_zero)
     }
 
     fn tick(&self) {

@@ -96,7 +96,10 @@ pub struct UnitHistory {
 pub struct LiveSnapshot {
     pub sensors: Vec<SensorView>,
     pub roles: Option<Roles>,
+    /// The latest angle, the flexion offset taken off.
     pub latest: Option<AngleSample>,
+    /// The offset taken off each flexion shown, deg.
+    pub flexion_offset_deg: f64,
     /// What the method knows of the latest angle.
     pub latest_quality: Option<Quality>,
     pub malformed: MalformedCounts,
@@ -116,6 +119,26 @@ pub struct LiveSnapshot {
 impl LiveSnapshot {
     pub fn sensor(&self, id: SensorId) -> Option<&SensorView> {
         self.sensors.iter().find(|s| s.id == id)
+    }
+
+    /// Why the latest angle is no longer live, in words: a sensor of the
+    /// pair has sent nothing for [`STALE_AFTER_MS`] or more (`None` while
+    /// both send, or before there is an angle).
+    pub fn signal_lost(&self) -> Option<String> {
+        self.latest?;
+        let roles = self.roles?;
+        let lost: Vec<String> = [("hand", roles.hand), ("forearm", roles.forearm)]
+            .into_iter()
+            .filter_map(|(role, id)| match self.sensor(id) {
+                Some(s) if s.state == LinkState::Online => None,
+                Some(s) => Some(format!(
+                    "the {role} sensor ({id}) has sent nothing for {:.1} s",
+                    s.since_last_ms / 1000.0
+                )),
+                None => Some(format!("the {role} sensor ({id}) is not heard")),
+            })
+            .collect();
+        (!lost.is_empty()).then(|| format!("Signal lost: {}", lost.join(", and ")))
     }
 }
 
@@ -146,6 +169,8 @@ pub struct LiveSession {
     own_angles: [VecDeque<(f64, f64)>; 2],
     ignored_packets: u64,
     units: Vec<UnitHistory>,
+    /// Taken off every flexion shown, deg: the pair's table and zero offsets.
+    flexion_offset_deg: f64,
 }
 
 impl Default for LiveSession {
@@ -169,7 +194,18 @@ impl LiveSession {
             own_angles: [VecDeque::new(), VecDeque::new()],
             ignored_packets: 0,
             units: Vec::new(),
+            flexion_offset_deg: 0.0,
         }
+    }
+
+    /// The offset taken off every flexion the snapshot shows, deg (the
+    /// table offset plus the zero: what the stored trial applies too).
+    pub fn set_flexion_offset_deg(&mut self, offset_deg: f64) {
+        self.flexion_offset_deg = if offset_deg.is_finite() {
+            offset_deg
+        } else {
+            0.0
+        };
     }
 
     /// Chooses the pair by hand; `None` returns to the automatic choice
@@ -399,12 +435,20 @@ impl LiveSession {
         LiveSnapshot {
             sensors,
             roles,
-            latest: self.latest,
+            latest: self.latest.map(|a| AngleSample {
+                flexion_deg: a.flexion_deg - self.flexion_offset_deg,
+                ..a
+            }),
+            flexion_offset_deg: self.flexion_offset_deg,
             latest_quality: self.latest_quality,
             malformed: *self.decoder.malformed(),
             ignored_packets: self.ignored_packets,
             dongle: self.decoder.dongle_report(),
-            flexion: self.flexion.iter().copied().collect(),
+            flexion: self
+                .flexion
+                .iter()
+                .map(|&(t, f)| (t, f - self.flexion_offset_deg))
+                .collect(),
             own_angles: [
                 self.own_angles[0].iter().copied().collect(),
                 self.own_angles[1].iter().copied().collect(),
@@ -528,6 +572,30 @@ mod tests {
         });
         let snap = session.snapshot(last_host);
         (snap.latest.expect("angles flow").flexion_deg, snap)
+    }
+
+    #[test]
+    fn a_silent_sensor_is_said_and_the_offsets_come_off_what_is_shown() {
+        let scenario = Scenario::by_name("fixed-angle-60").unwrap();
+        let mut sim = Simulator::new(scenario, 1);
+        let mut session = LiveSession::new();
+        let mut last_host = 0.0;
+        sim.run_until(15.0, |line| {
+            session.feed(&line.bytes, line.host_ms);
+            last_host = line.host_ms;
+        });
+        let live = session.snapshot(last_host);
+        assert_eq!(live.signal_lost(), None);
+        let raw = live.latest.unwrap().flexion_deg;
+        session.set_flexion_offset_deg(60.0);
+        let shown = session.snapshot(last_host);
+        assert!((shown.latest.unwrap().flexion_deg - (raw - 60.0)).abs() < 1e-9);
+        assert!(shown.flexion.iter().all(|&(_, f)| f < 30.0), "the plot's window too");
+        // Half a second without packets: both sensors named, with how long.
+        let silent = session.snapshot(last_host + 500.0);
+        let why = silent.signal_lost().expect("lost");
+        assert!(why.contains("the hand sensor (11) has sent nothing for 0.5 s"), "{why}");
+        assert!(why.contains("the forearm sensor (12)"), "{why}");
     }
 
     #[test]

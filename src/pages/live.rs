@@ -9,6 +9,7 @@ use leptos::prelude::*;
 #[component]
 pub fn LivePage() -> impl IntoView {
     let controller = expect_context::<LiveController>();
+    let rec = expect_context::<crate::study::RecordingController>();
     let (show_all, set_show_all) = signal(false);
     let snapshot = controller.snapshot;
     let latest = move || snapshot.with(|s| s.latest);
@@ -26,6 +27,15 @@ pub fn LivePage() -> impl IntoView {
             model()
         }
     };
+    // A lost receiver or sensor: no number, the reason in its place.
+    let lost = Memo::new(move |_| {
+        latest()?;
+        if controller.source.get() == Source::None {
+            return Some("Receiver disconnected: no data is arriving".to_owned());
+        }
+        snapshot.with(|s| s.signal_lost())
+    });
+    let lost = move || lost.get();
     view! {
         <section class="panel" data-testid="page-live">
             <h2>"Live"</h2>
@@ -54,10 +64,14 @@ pub fn LivePage() -> impl IntoView {
                 <span
                     class="live-angle"
                     class:provisional=identifying
+                    class:lost=move || lost().is_some()
+                    data-state=move || if lost().is_some() { "lost" } else if identifying() { "identifying" } else if latest().is_some() { "live" } else { "none" }
+                    role=move || lost().is_some().then_some("alert")
                     data-testid="live-angle"
                     data-time-s=move || latest().map(|a| format!("{:.3}", a.time_s)).unwrap_or_default()
                 >
                     {move || match latest() {
+                        Some(_) if lost().is_some() => lost().unwrap_or_default(),
                         // Not a number to read yet: the reason stands beside it.
                         Some(_) if identifying() => "…".to_owned(),
                         Some(a) => format!("{:.1}°", a.flexion_deg),
@@ -70,10 +84,30 @@ pub fn LivePage() -> impl IntoView {
                     data-testid="live-quality"
                     data-confidence=move || quality().map(|q| format!("{:.2}", q.confidence)).unwrap_or_default()
                 >
-                    {move || quality().map(describe_quality).unwrap_or_default()}
+                    {move || if lost().is_some() { String::new() } else { quality().map(describe_quality).unwrap_or_default() }}
                 </span>
                 <span class="live-model" data-testid="live-model" data-model=move || format!("{:?}", model()).to_lowercase() role="status">
                     {move || latest().map(|_| capitalised(model().describe())).unwrap_or_default()}
+                </span>
+                <span class="live-zero">
+                    <button type="button" data-testid="zero-here"
+                        title="Make the angle shown now the zero, for the live view and the next trials"
+                        disabled=move || latest().is_none() || identifying() || lost().is_some() || rec.is_recording_now()
+                        on:click=move |_| { controller.zero_here(); }>"Zero here"</button>
+                    <button type="button" data-testid="zero-clear" hidden=move || controller.zero_here_deg.get().is_none()
+                        disabled=move || rec.is_recording_now()
+                        on:click=move |_| controller.zero_here_deg.set(None)>"Clear zero"</button>
+                    <span class="muted" data-testid="live-offsets"
+                        data-offset-deg=move || { let (t, z) = controller.offsets_deg.get(); format!("{:.4}", t + z) }>
+                        {move || {
+                            let (table, zero) = controller.offsets_deg.get();
+                            match controller.zero_here_deg.get() {
+                                Some(_) => format!("Zero set here ({zero:+.1}° taken off)"),
+                                None if table != 0.0 || zero != 0.0 => format!("Saved calibration applied ({:+.1}° taken off)", table + zero),
+                                None => String::new(),
+                            }
+                        }}
+                    </span>
                 </span>
                 <ul class="live-caveats" data-testid="live-caveats">
                     {move || caveats().iter().map(|c| view! { <li>{capitalised(c.sentence())}</li> }).collect_view()}

@@ -2,12 +2,13 @@
 //! identifying details only on request, and delete with confirmation.
 
 use crate::components::{Page, PatientForm};
-use crate::study::StudyState;
+use crate::study::{RecordingController, StudyState};
 use leptos::prelude::*;
 
 #[component]
 pub fn PatientsPage() -> impl IntoView {
     let study = expect_context::<StudyState>();
+    let rec = expect_context::<RecordingController>();
     let set_page = expect_context::<WriteSignal<Page>>();
     let (adding, set_adding) = signal(false);
     let (confirm_delete, set_confirm_delete) = signal(None::<u32>);
@@ -54,7 +55,7 @@ pub fn PatientsPage() -> impl IntoView {
                                 <button type="button" data-testid="patient-edit" on:click=move |_| set_editing.set(Some(to_edit.clone()))>"Edit"</button>
                                 <Show
                                     when=move || confirm_delete.get() == Some(id)
-                                    fallback=move || view! { <button type="button" data-testid="patient-delete" on:click=move |_| set_confirm_delete.set(Some(id))>"Delete"</button> }
+                                    fallback=move || view! { <button type="button" class="danger" data-testid="patient-delete" disabled=move || rec.recording_patient.get() == Some(id) title=move || (rec.recording_patient.get() == Some(id)).then_some("A trial of this patient is being recorded") on:click=move |_| set_confirm_delete.set(Some(id))>"Delete"</button> }
                                 >
                                     <span role="alert">"Delete this patient and all their trials? "</span>
                                     <button type="button" data-testid="patient-delete-confirm" on:click=move |_| { study.delete_patient(id); set_confirm_delete.set(None); }>"Yes, delete"</button>

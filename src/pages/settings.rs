@@ -36,16 +36,20 @@ pub fn SettingsPage() -> impl IntoView {
 #[component]
 fn DeleteEverything() -> impl IntoView {
     let study = expect_context::<crate::study::StudyState>();
+    let rec = expect_context::<crate::study::RecordingController>();
     let (confirming, set_confirming) = signal(false);
+    // Nothing is deleted while a trial is being recorded, here or in another tab.
+    let recording = move || rec.is_recording_now() || rec.recording_elsewhere.get().is_some();
     view! {
         <section aria-label="Delete all data">
             <h3>"Data on this device"</h3>
             <p class="muted">"Patients, trials, calibrations and trial types are kept only in this browser (see Privacy under About)."</p>
             <Show when=move || confirming.get() fallback=move || view! {
-                <button type="button" class="danger" data-testid="delete-all" on:click=move |_| set_confirming.set(true)>"Delete everything on this device"</button>
+                <button type="button" class="danger" data-testid="delete-all" disabled=recording on:click=move |_| set_confirming.set(true)>"Delete everything on this device"</button>
+                <Show when=recording><span class="muted">" A trial is being recorded: stop it first."</span></Show>
             }>
                 <p role="alert">"Delete every patient, trial and calibration on this device? This cannot be undone; export first what you need."</p>
-                <button type="button" class="danger" data-testid="delete-all-confirm" on:click=move |_| study.delete_everything()>"Yes, delete everything"</button>
+                <button type="button" class="danger" data-testid="delete-all-confirm" disabled=recording on:click=move |_| if !recording() { study.delete_everything() }>"Yes, delete everything"</button>
                 <button type="button" on:click=move |_| set_confirming.set(false)>"Keep my data"</button>
             </Show>
         </section>

@@ -38,7 +38,7 @@ pub fn TrialsPage() -> impl IntoView {
         <section class="panel" data-testid="page-trials">
             <h2>"Trials"</h2>
             <div class="toolbar">
-                <PatientSelect testid="trials-patient" />
+                <PatientSelect testid="trials-patient" value=study.selected on_choose=move |id| study.select(id) />
                 <label class="inline">
                     <input type="checkbox" data-testid="export-identifying" on:change=move |e| set_disclosure.set(Disclosure { identifying: event_target_checked(&e) }) />
                     " Include names and dates in exports"

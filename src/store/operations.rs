@@ -9,7 +9,7 @@ use indexed_db_futures::database::Database;
 use indexed_db_futures::prelude::*;
 use indexed_db_futures::transaction::TransactionMode;
 use indexed_db_futures::KeyRange;
-use jointlab_study::{CalibrationRecord, Chunk, Patient, Study, Trial, UnitRecord};
+use jointlab_study::{CalibrationRecord, Chunk, Patient, Study, Trial, TrialStatus, UnitRecord};
 use std::fmt;
 
 /// A storage failure, in words (the browser's own message included).
@@ -42,6 +42,13 @@ impl From<indexed_db_futures::error::OpenDbError> for StoreError {
 }
 
 type Result<T> = std::result::Result<T, StoreError>;
+
+/// The refusal to delete or change a trial that is being recorded.
+fn being_recorded(trial_id: u32) -> StoreError {
+    StoreError(format!(
+        "trial {trial_id} is being recorded: stop the recording first (nothing was deleted)"
+    ))
+}
 
 /// An open database.
 #[derive(Clone, Debug)]
@@ -172,9 +179,13 @@ impl Store {
         Ok(key)
     }
 
-    /// Deletes a patient with all their trials and chunks.
+    /// Deletes a patient with all their trials and chunks; refused while
+    /// one of their trials is being recorded.
     pub async fn delete_patient(&self, patient_id: u32) -> Result<()> {
         let trials = self.trials_of(patient_id).await?;
+        if let Some(t) = trials.iter().find(|t| t.status == TrialStatus::Recording) {
+            return Err(being_recorded(t.id.unwrap_or(0)));
+        }
         let tx = self
             .db
             .transaction([PATIENTS, TRIALS, CHUNKS])
@@ -271,13 +282,18 @@ impl Store {
             .collect::<std::result::Result<_, _>>()?)
     }
 
-    /// Deletes a trial and its chunks.
+    /// Deletes a trial and its chunks; refused while it is being recorded
+    /// (here or in another tab: the status is read in the same transaction).
     pub async fn delete_trial(&self, trial_id: u32) -> Result<()> {
         let tx = self
             .db
             .transaction([TRIALS, CHUNKS])
             .with_mode(TransactionMode::Readwrite)
             .build()?;
+        let trial: Option<Trial> = tx.object_store(TRIALS)?.get(trial_id).serde()?.await?;
+        if trial.is_some_and(|t| t.status == TrialStatus::Recording) {
+            return Err(being_recorded(trial_id));
+        }
         tx.object_store(CHUNKS)?
             .delete::<[u32; 2], _>(chunks_of(trial_id))
             .primitive()?

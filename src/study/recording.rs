@@ -39,6 +39,9 @@ pub struct TrialRequest {
     pub roles: Option<Roles>,
     /// `demo` or `serial`.
     pub source: String,
+    /// The zero set live with "Zero here", deg: stored as the trial's
+    /// `zero_offset_deg` in place of the pair's saved zero calibration.
+    pub zero_offset_deg: Option<f64>,
 }
 
 struct Active {
@@ -66,7 +69,17 @@ pub struct RecordingController {
     /// Rows safely in the store.
     pub stored_samples: RwSignal<u64>,
     pub message: RwSignal<Option<String>>,
+    /// The notes of the trial about to be recorded or being recorded;
+    /// cleared when it ends.
     pub notes: RwSignal<String>,
+    /// Markers placed in the trial being recorded (0 between trials).
+    pub markers: RwSignal<usize>,
+    /// The patient the next trial is for: chosen by the user, never by
+    /// the app (none at start, after a reload, or once that patient is deleted).
+    pub patient: RwSignal<Option<u32>>,
+    /// The patient of the trial being recorded (or counted down to), for
+    /// the banner every page shows.
+    pub recording_patient: RwSignal<Option<u32>>,
     /// The trial type chosen for the next trial (empty: the study's first).
     pub trial_type: RwSignal<String>,
     /// The countdown before the next trial, s (0: none).
@@ -91,6 +104,9 @@ impl RecordingController {
             stored_samples: RwSignal::new(0),
             message: RwSignal::new(None),
             notes: RwSignal::new(String::new()),
+            markers: RwSignal::new(0),
+            patient: RwSignal::new(None),
+            recording_patient: RwSignal::new(None),
             trial_type: RwSignal::new(String::new()),
             countdown_s: RwSignal::new(0.0),
             recording_elsewhere: RwSignal::new(None),
@@ -132,13 +148,20 @@ impl RecordingController {
         !matches!(self.state.get_untracked(), RecordingState::Idle)
     }
 
+    /// [`Self::is_recording`], tracked (for views).
+    pub fn is_recording_now(&self) -> bool {
+        !matches!(self.state.get(), RecordingState::Idle)
+    }
+
     /// `record`: after `countdown_s` (0 for none), a new trial.
     pub fn record(&self, request: TrialRequest, countdown_s: f64) {
         if self.is_recording() {
             return;
         }
+        self.recording_patient.set(Some(request.patient_id));
         self.request.set_value(Some(request));
         self.message.set(None);
+        self.markers.set(0);
         self.samples.set(0);
         self.stored_samples.set(0);
         if countdown_s > 0.0 {
@@ -181,6 +204,13 @@ impl RecordingController {
             ) {
                 trial.metadata = CalibrationRecord::metadata_for(&records, &hand, &forearm);
             }
+            if let Some(zero) = request.zero_offset_deg.filter(|z| z.is_finite()) {
+                trial.metadata.retain(|(k, _)| k != "zero_offset_deg");
+                trial
+                    .metadata
+                    .push(("zero_offset_deg".into(), format!("{zero:.4}")));
+                trial.metadata.sort();
+            }
             match store.add_trial(&trial).await {
                 Ok(id) => {
                     let mut trial = trial;
@@ -195,6 +225,8 @@ impl RecordingController {
 
     fn activate(&self, trial: Trial, recorder: TrialRecorder) {
         let id = trial.id.unwrap_or(0);
+        self.recording_patient.set(Some(trial.patient_id));
+        self.markers.set(recorder.markers().len());
         self.samples.set(trial.samples);
         self.stored_samples.set(trial.samples);
         self.active.set_value(Some(Active {
@@ -213,8 +245,18 @@ impl RecordingController {
         }
     }
 
+    /// What belongs to one trial goes with it: its notes, its markers' count,
+    /// its patient in the banner.
+    fn ended(&self) {
+        self.notes.set(String::new());
+        self.markers.set(0);
+        self.recording_patient.set(None);
+    }
+
+    /// No trial began (its notes stay for the next try).
     fn fail(&self, why: &str) {
         self.drop_active();
+        self.recording_patient.set(None);
         self.state.set(RecordingState::Idle);
         self.message.set(Some(format!("Not recording: {why}")));
     }
@@ -313,6 +355,7 @@ impl RecordingController {
                         e.to_string()
                     };
                     controller.drop_active();
+                    controller.ended();
                     controller.state.set(RecordingState::Idle);
                     controller.message.set(Some(format!(
                         "Recording stopped: {why}. The {kept} samples stored before are kept; free some space, then resume the trial."
@@ -332,7 +375,9 @@ impl RecordingController {
     /// `stop`: stores the last rows, closes the trial, works out its range of motion.
     pub fn stop(&self) {
         if matches!(self.state.get_untracked(), RecordingState::Countdown { .. }) {
+            // No trial began: the notes typed for it stay for the next try.
             self.state.set(RecordingState::Idle);
+            self.recording_patient.set(None);
             return;
         }
         let now = now_ms();
@@ -341,6 +386,7 @@ impl RecordingController {
             return;
         };
         self.state.set(RecordingState::Idle);
+        self.ended();
         let chunk = active.recorder.take_chunk(now);
         active.lock.release();
         active.recorder.update(&mut active.trial, epoch_ms());
@@ -414,6 +460,7 @@ impl RecordingController {
                 a.recorder.mark(kind, text, now);
             }
         });
+        self.markers.set(self.marker_count());
     }
 
     /// Markers placed so far in this trial.

@@ -126,11 +126,13 @@ impl StudyState {
             let mut patients = store.patients().await?;
             patients.sort_by_key(|p| p.code.to_lowercase());
             self.patients.set(patients);
-            if self.selected.get_untracked().is_none() {
-                let first = self
-                    .patients
-                    .with_untracked(|p| p.first().and_then(|p| p.id));
-                self.selected.set(first);
+            // A patient deleted meanwhile is no longer chosen; none is chosen for the user.
+            let gone = self.selected.get_untracked().is_some_and(|id| {
+                self.patients
+                    .with_untracked(|p| !p.iter().any(|p| p.id == Some(id)))
+            });
+            if gone {
+                self.selected.set(None);
             }
             self.reload_trials_with(&store).await
         }

@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, readFileSync, writeFileSync, mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial, createPatient } from './support.mjs';
+import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial, createPatient, chooseRecordPatient } from './support.mjs';
 
 const app = useServedApp();
 const work = mkdtempSync(join(tmpdir(), 'jointlab-analysis-'));
@@ -30,6 +30,7 @@ test('a recorded demo trial: the view shows the figures the command line gives, 
   const page = await app.context.newPage();
   await page.goto(app.server.url);
   await createPatient(page, 'CP-VIEW');
+  await chooseRecordPatient(page, 'CP-VIEW');
   await page.getByTestId('nav-live').click();
   await page.getByTestId('demo').click();
   await page.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 10000 });
@@ -98,6 +99,7 @@ test('a table calibration matches the command line and goes with the next trial'
   const page = await pageWithFakeSerial(app.context, replayOf(recording));
   await page.goto(app.server.url);
   await createPatient(page, 'CP-CAL');
+  await chooseRecordPatient(page, 'CP-CAL');
   await page.getByTestId('nav-live').click();
   await page.getByTestId('connect').click();
   await page.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 5000 });

@@ -9,7 +9,7 @@ import { readFileSync, mkdtempSync, writeFileSync, mkdirSync, cpSync } from 'nod
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
 import { createRequire } from 'node:module';
-import { useServedApp, screenshot, jointlab, replayOf, asSensorPairs, pageWithFakeSerial, recordLongTasks, OUTPUT, DIST, serveDist, createPatient, startDemo } from './support.mjs';
+import { useServedApp, screenshot, jointlab, replayOf, asSensorPairs, pageWithFakeSerial, recordLongTasks, OUTPUT, DIST, serveDist, createPatient, chooseRecordPatient, startDemo } from './support.mjs';
 
 const app = useServedApp();
 const work = mkdtempSync(join(tmpdir(), 'jointlab-hard-'));
@@ -36,6 +36,7 @@ test('installable, works with the network gone, and asks for nothing but its own
 
   // A full session: demo, record, export.
   await createPatient(page, 'CP-NET');
+  await chooseRecordPatient(page, 'CP-NET');
   await startDemo(page);
   await page.getByTestId('record').click();
   await page.waitForTimeout(3000);
@@ -58,6 +59,8 @@ test('installable, works with the network gone, and asks for nothing but its own
     await page.reload();
     await page.getByTestId('app-title').waitFor({ timeout: 10000 });
     await startDemo(page);
+    // After a reload no patient is chosen: the user chooses again.
+    await chooseRecordPatient(page, 'CP-NET');
     await page.getByTestId('record').click();
     await page.waitForTimeout(2000);
     await page.getByTestId('stop').click();
@@ -84,6 +87,7 @@ test('a new version is offered, and applied only when asked and never during a r
     await page.reload();
     await page.waitForFunction(() => navigator.serviceWorker.controller !== null);
     await createPatient(page, 'CP-UPDATE');
+    await chooseRecordPatient(page, 'CP-UPDATE');
     await startDemo(page);
     await page.getByTestId('record').click();
     // A new build appears on the server.
@@ -119,6 +123,7 @@ test('a storage quota that runs out mid-trial stops the recording cleanly and ke
   });
   await page.goto(app.server.url);
   await createPatient(page, 'CP-QUOTA');
+  await chooseRecordPatient(page, 'CP-QUOTA');
   await startDemo(page);
   await page.getByTestId('record').click();
   await page.waitForFunction(() => Number(document.querySelector('[data-testid="record-samples"]').dataset.stored) > 400, null, { timeout: 10000 });
@@ -145,6 +150,7 @@ test('two tabs: the second is told the first is recording, and no data mixes', a
   const first = await app.context.newPage();
   await first.goto(app.server.url);
   await createPatient(first, 'CP-TABS');
+  await chooseRecordPatient(first, 'CP-TABS');
   await startDemo(first);
   await first.getByTestId('record').click();
   await first.waitForFunction(() => Number(document.querySelector('[data-testid="record-samples"]').dataset.stored) > 0, null, { timeout: 10000 });

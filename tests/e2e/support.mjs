@@ -182,6 +182,12 @@ export async function createPatient(page, code, name) {
   await page.getByTestId('patient-code-text').filter({ hasText: code }).first().waitFor();
 }
 
+/** Chooses on the Live page the patient the next trial is for (the app never chooses one itself). */
+export async function chooseRecordPatient(page, code) {
+  await page.getByTestId('nav-live').click();
+  await page.getByTestId('record-patient').selectOption({ label: code });
+}
+
 /** Starts the built-in simulated sensors and waits for both to be online. */
 export async function startDemo(page) {
   await page.getByTestId('nav-live').click();

@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial, createPatient } from './support.mjs';
+import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial, createPatient, chooseRecordPatient } from './support.mjs';
 
 const app = useServedApp();
 const work = mkdtempSync(join(tmpdir(), 'jointlab-trials-'));
@@ -40,6 +40,7 @@ test('record 10 s of demo, reload, and the trial is there with the same sample c
   const page = await app.context.newPage();
   await page.goto(app.server.url);
   await createPatient(page, 'CP-RELOAD', 'Ada Example');
+  await chooseRecordPatient(page, 'CP-RELOAD');
   await page.getByTestId('nav-live').click();
   await page.getByTestId('demo').click();
   await page.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 10000 });
@@ -109,6 +110,7 @@ test('the exported CSV holds exactly the lines streamed', async () => {
   const page = await pageWithFakeSerial(app.context, lines);
   await page.goto(app.server.url);
   await createPatient(page, 'CP-EXACT');
+  await chooseRecordPatient(page, 'CP-EXACT');
   await page.getByTestId('nav-live').click();
   await page.getByTestId('connect').click();
   await page.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 5000 });
@@ -131,6 +133,7 @@ test('a tab closed mid-recording leaves an interrupted trial missing at most 1 s
   const page = await app.context.newPage();
   await page.goto(app.server.url);
   await createPatient(page, 'CP-CRASH');
+  await chooseRecordPatient(page, 'CP-CRASH');
   await page.getByTestId('nav-live').click();
   await page.getByTestId('demo').click();
   await page.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 10000 });

@@ -282,6 +282,31 @@ pub struct Marker {
     pub text: String,
 }
 
+impl Marker {
+    /// What a reader sees beside the marker's line: an event's own text,
+    /// else its kind ("repetition", "tap", "event").
+    pub fn label(&self) -> String {
+        let text = self.text.split(['\r', '\n']).collect::<Vec<_>>().join(" ");
+        let text = text.trim();
+        if text.is_empty() {
+            self.kind.label().to_string()
+        } else {
+            text.to_string()
+        }
+    }
+
+    /// `m:ss.s label`, for lists and reports.
+    pub fn describe(&self) -> String {
+        let at = self.at_s.max(0.0);
+        format!(
+            "{}:{:04.1} {}",
+            (at / 60.0).floor() as u64,
+            at % 60.0,
+            self.label()
+        )
+    }
+}
+
 /// A stretch with no data at all (an unplug, a crash before a resume).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Gap {
@@ -467,6 +492,22 @@ impl CalibrationRecord {
     }
 
     /// The metadata entries that apply `records` to a trial of `hand` and `forearm`.
+    /// The pair's saved table and zero offsets, deg (0 where none is saved):
+    /// what a trial of the pair applies, and so the live view too.
+    pub fn offsets_for(records: &[CalibrationRecord], hand: &str, forearm: &str) -> (f64, f64) {
+        let mut table = 0.0;
+        let mut zero = 0.0;
+        for (key, value) in Self::metadata_for(records, hand, forearm) {
+            let v: f64 = value.parse().unwrap_or(0.0);
+            match key.as_str() {
+                "table_offset_deg" => table = v,
+                "zero_offset_deg" => zero = v,
+                _ => {}
+            }
+        }
+        (table, zero)
+    }
+
     pub fn metadata_for(
         records: &[CalibrationRecord],
         hand: &str,

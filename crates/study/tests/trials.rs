@@ -146,6 +146,19 @@ fn processed_summary_workbook_and_bundle() {
         "the rig holds 60 deg: {rom:?}"
     );
     let series = process::angles(&trial, &recording, Method::Best).unwrap();
+    trial.notes = "first visit\nafter the cast".into();
+    trial.markers = vec![
+        jointlab_study::Marker {
+            at_s: 2.5,
+            kind: jointlab_study::MarkerKind::Repetition,
+            text: String::new(),
+        },
+        jointlab_study::Marker {
+            at_s: 6.25,
+            kind: jointlab_study::MarkerKind::Event,
+            text: "cup lifted, slowly".into(),
+        },
+    ];
     let identity = Identity::default();
     let t = TrialRef {
         trial: &trial,
@@ -167,6 +180,20 @@ fn processed_summary_workbook_and_bundle() {
         .take(header_at)
         .any(|l| l.starts_with("# units=") && l.contains("degrees")));
     assert_eq!(text.lines().count() - header_at - 1, series.samples.len());
+    // The notes and the markers travel with the angles, one line each.
+    let head: Vec<&str> = text.lines().take(header_at).collect();
+    assert!(
+        head.contains(&"# notes=first visit after the cast"),
+        "{head:?}"
+    );
+    assert!(
+        head.contains(&"# marker=2.500,repetition,repetition"),
+        "{head:?}"
+    );
+    assert!(
+        head.contains(&"# marker=6.250,event,cup lifted; slowly"),
+        "{head:?}"
+    );
 
     let csv = summary::summary_csv(&[t], Disclosure::default());
     let mut reader = csv::Reader::from_reader(csv.as_bytes());
@@ -202,6 +229,18 @@ fn processed_summary_workbook_and_bundle() {
         book.by_name("xl/worksheets/sheet2.xml").unwrap().size() > 10_000,
         "the angles sheet holds the samples"
     );
+    let mut strings = String::new();
+    book.by_name("xl/sharedStrings.xml")
+        .unwrap()
+        .read_to_string(&mut strings)
+        .unwrap();
+    for expected in [
+        "marker",
+        "cup lifted, slowly",
+        "notes: first visit after the cast",
+    ] {
+        assert!(strings.contains(expected), "{expected} in the workbook");
+    }
 
     let entries = vec![bundle::Entry {
         path: "summary.csv".into(),

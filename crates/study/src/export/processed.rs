@@ -35,6 +35,25 @@ pub fn processed_csv(
     for sentence in series.caveats.iter().map(|c| c.sentence()) {
         let _ = writeln!(out, "# caveat={sentence}");
     }
+    // The trial's notes and markers, as the trial view lists them.
+    let notes = t
+        .trial
+        .notes
+        .split(['\r', '\n'])
+        .collect::<Vec<_>>()
+        .join(" ");
+    if !notes.trim().is_empty() {
+        let _ = writeln!(out, "# notes={}", notes.trim());
+    }
+    for m in &t.trial.markers {
+        let _ = writeln!(
+            out,
+            "# marker={:.3},{},{}",
+            m.at_s,
+            m.kind.label(),
+            m.label().replace(',', ";")
+        );
+    }
     out.push_str("time_s,flexion_deg,deviation_deg\n");
     for s in &series.samples {
         if series.caveats.deviation_not_measured {

@@ -48,7 +48,16 @@ pub fn workbook(
         if !caveats.is_empty() {
             sheet.write_string(4, 0, caveats.join(" / "))?;
         }
-        for (col, name) in ["time_s", "flexion_deg", "deviation_deg"]
+        let notes = t
+            .trial
+            .notes
+            .split(['\r', '\n'])
+            .collect::<Vec<_>>()
+            .join(" ");
+        if !notes.trim().is_empty() {
+            sheet.write_string(1, 3, format!("notes: {}", notes.trim()))?;
+        }
+        for (col, name) in ["time_s", "flexion_deg", "deviation_deg", "marker"]
             .iter()
             .enumerate()
         {
@@ -61,6 +70,18 @@ pub fn workbook(
             if !series.caveats.deviation_not_measured {
                 sheet.write_number(row, 2, s.deviation_deg)?;
             }
+        }
+        // Each marker beside the first sample at or after its time (two at
+        // one sample share its cell).
+        let mut at_row = std::collections::BTreeMap::<usize, Vec<String>>::new();
+        for m in &t.trial.markers {
+            let k = series.samples.partition_point(|s| s.time_s < m.at_s);
+            if k < series.samples.len() {
+                at_row.entry(k).or_default().push(m.label());
+            }
+        }
+        for (k, labels) in at_row {
+            sheet.write_string(k as u32 + 6, 3, labels.join("; "))?;
         }
     }
     book.save_to_buffer()
