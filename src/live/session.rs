@@ -590,11 +590,17 @@ mod tests {
         session.set_flexion_offset_deg(60.0);
         let shown = session.snapshot(last_host);
         assert!((shown.latest.unwrap().flexion_deg - (raw - 60.0)).abs() < 1e-9);
-        assert!(shown.flexion.iter().all(|&(_, f)| f < 30.0), "the plot's window too");
+        assert!(
+            shown.flexion.iter().all(|&(_, f)| f < 30.0),
+            "the plot's window too"
+        );
         // Half a second without packets: both sensors named, with how long.
         let silent = session.snapshot(last_host + 500.0);
         let why = silent.signal_lost().expect("lost");
-        assert!(why.contains("the hand sensor (11) has sent nothing for 0.5 s"), "{why}");
+        assert!(
+            why.contains("the hand sensor (11) has sent nothing for 0.5 s"),
+            "{why}"
+        );
         assert!(why.contains("the forearm sensor (12)"), "{why}");
     }
 

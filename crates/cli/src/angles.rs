@@ -45,6 +45,9 @@ pub fn parse_id(text: &str) -> Result<SensorId, String> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    if let Some(out) = &args.out {
+        crate::input::refuse_overwriting(out, std::slice::from_ref(&args.recording))?;
+    }
     let recording = read_recording(&args.recording)?;
     let roles = Roles::resolve(&recording, args.hand, args.forearm)
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.recording.display()))?;

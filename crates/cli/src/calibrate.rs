@@ -33,8 +33,9 @@ pub struct Args {
     /// Six-face: the sensor turned (default: the hand sensor).
     #[arg(long, value_parser = parse_id)]
     sensor: Option<SensorId>,
-    /// Zero: the pair's table offset, deg (default: the file's `table_offset_deg`, else 0).
-    #[arg(long)]
+    /// Zero: the pair's table offset, deg, at most 180 either way (default:
+    /// the file's `table_offset_deg`, else 0).
+    #[arg(long, value_parser = parse_offset, allow_hyphen_values = true)]
     table_offset: Option<f64>,
     /// Axes: the sensors may be strapped on in any orientation (search every direction).
     #[arg(long)]
@@ -147,4 +148,12 @@ pub fn run(args: &Args) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// An offset in degrees: a finite number of at most 180 either way.
+fn parse_offset(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v.abs() <= jointlab_study::process::MAX_OFFSET_DEG => Ok(v),
+        _ => Err(format!("{text:?} is not an angle of at most 180 degrees")),
+    }
 }

@@ -43,31 +43,71 @@ pub fn read_recording(path: &Path) -> Result<Recording> {
     Ok(recording)
 }
 
-/// The recordings under `dir` (`.csv`, `.csv.gz`, searched recursively;
-/// the simulator's `*.truth.csv` skipped), sorted (so the output order is stable).
+/// The recordings under `dir` (`.csv`, `.csv.gz`, searched recursively,
+/// symbolic links followed; the simulator's `*.truth.csv` skipped), each
+/// file once however many links lead to it, sorted (so the output order is
+/// stable). What could not be walked (an unlistable folder, a link loop, a
+/// name that is not UTF-8) is said on standard error and skipped: the rest
+/// goes on. Only `dir` itself missing or unreadable is an error.
 pub fn recordings_under(dir: &Path) -> Result<Vec<PathBuf>> {
+    std::fs::read_dir(dir).with_context(|| format!("{}: cannot list", dir.display()))?;
     let mut found = Vec::new();
-    let mut pending = vec![dir.to_path_buf()];
-    while let Some(folder) = pending.pop() {
-        let entries = std::fs::read_dir(&folder)
-            .with_context(|| format!("{}: cannot list", folder.display()))?;
-        for entry in entries {
-            let path = entry
-                .with_context(|| format!("{}: cannot list", folder.display()))?
-                .path();
-            let name = path
-                .file_name()
-                .and_then(|n| n.to_str())
-                .unwrap_or_default();
-            if path.is_dir() {
-                pending.push(path);
-            } else if (name.ends_with(".csv") || name.ends_with(".csv.gz"))
-                && !name.contains(".truth.csv")
-            {
-                found.push(path);
+    let mut seen = std::collections::HashSet::new();
+    for entry in walkdir::WalkDir::new(dir).follow_links(true) {
+        let entry = match entry {
+            Ok(entry) => entry,
+            Err(e) => {
+                let at = e
+                    .path()
+                    .map_or_else(|| dir.display().to_string(), |p| p.display().to_string());
+                if e.loop_ancestor().is_some() {
+                    eprintln!("warning: {at}: a link back to a folder above it: not followed");
+                } else {
+                    eprintln!(
+                        "warning: {at}: skipped: {}",
+                        e.io_error()
+                            .map_or_else(|| e.to_string(), |io| io.to_string())
+                    );
+                }
+                continue;
+            }
+        };
+        if !entry.file_type().is_file() {
+            continue;
+        }
+        let Some(name) = entry.file_name().to_str() else {
+            eprintln!(
+                "warning: {}: skipped: the file name is not UTF-8",
+                entry.path().display()
+            );
+            continue;
+        };
+        if (name.ends_with(".csv") || name.ends_with(".csv.gz")) && !name.contains(".truth.csv") {
+            // One file reached by two paths counts once.
+            let key = entry
+                .path()
+                .canonicalize()
+                .unwrap_or_else(|_| entry.path().to_path_buf());
+            if seen.insert(key) {
+                found.push(entry.into_path());
             }
         }
     }
     found.sort();
     Ok(found)
+}
+
+/// Refuses an output that would replace one of `inputs` (the same file,
+/// through a symbolic or a hard link too): the recording would be lost.
+pub fn refuse_overwriting(out: &Path, inputs: &[PathBuf]) -> Result<()> {
+    for input in inputs {
+        if same_file::is_same_file(out, input).unwrap_or(false) {
+            bail!(
+                "{}: is the recording {} itself: writing there would replace it; choose another output file",
+                out.display(),
+                input.display()
+            );
+        }
+    }
+    Ok(())
 }

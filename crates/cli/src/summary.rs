@@ -23,9 +23,9 @@ pub struct Args {
     out: Option<PathBuf>,
     #[arg(long, default_value = "best", value_parser = parse_method)]
     method: Method,
-    /// Worker threads (default: every core).
-    #[arg(long)]
-    jobs: Option<usize>,
+    /// Worker threads, 1 to 256 (default: every core).
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+    jobs: Option<u16>,
     /// Time beyond this flexion is reported, deg.
     #[arg(long, default_value_t = 30.0)]
     flexion_threshold: f64,
@@ -134,13 +134,16 @@ fn summarise(
 
 pub fn run(args: &Args) -> Result<()> {
     let files = recordings_under(&args.dir)?;
+    if let Some(out) = &args.out {
+        crate::input::refuse_overwriting(out, &files)?;
+    }
     let params = ReportParams {
         flexion_threshold_deg: args.flexion_threshold,
         extension_threshold_deg: args.extension_threshold,
         ..ReportParams::default()
     };
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.jobs.unwrap_or(0))
+        .num_threads(args.jobs.map_or(0, usize::from))
         .build()
         .context("cannot start the worker threads")?;
     let started = Instant::now();

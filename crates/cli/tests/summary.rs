@@ -130,3 +130,69 @@ fn with_the_folder_as_the_sensors_history_the_rigs_read_closer_to_their_truth() 
         range(&cold)
     );
 }
+
+/// Folders with links back up the tree, a second link to the same file,
+/// and a folder nobody may list: every recording once, the rest said, and
+/// the summary finishes.
+#[cfg(unix)]
+#[test]
+fn link_loops_duplicate_links_and_unlistable_folders_do_not_stop_the_summary() {
+    use std::os::unix::fs::{symlink, PermissionsExt};
+    let dir = common::temp_dir("summary-links");
+    let recording = common::simulate("fixed-angle-30", &dir);
+    symlink(&dir, dir.join("loop-a")).unwrap();
+    symlink(&dir, dir.join("loop-b")).unwrap();
+    symlink(&recording, dir.join("again.rec.csv")).unwrap();
+    let locked = dir.join("locked");
+    std::fs::create_dir_all(&locked).unwrap();
+    std::fs::copy(&recording, locked.join("hidden.rec.csv")).unwrap();
+    std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o000)).unwrap();
+    // Root may list anything: then the folder is simply listed.
+    let root = std::fs::read_dir(&locked).is_ok();
+    let out = jointlab(&["summary", dir.to_str().unwrap()]);
+    std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let rows = String::from_utf8_lossy(&out.stdout).lines().count() - 1;
+    assert_eq!(rows, if root { 2 } else { 1 }, "each file once: {stderr}");
+    assert!(
+        stderr.contains("a link back to a folder above it"),
+        "{stderr}"
+    );
+    if !root {
+        assert!(stderr.contains("locked: skipped"), "{stderr}");
+    }
+}
+
+/// An output that is one of the recordings, directly or through a link, is
+/// refused before anything is written; so is an absurd number of threads.
+#[cfg(unix)]
+#[test]
+fn an_output_over_a_recording_is_refused_and_the_recording_kept() {
+    let dir = common::temp_dir("summary-overwrite");
+    let recording = common::simulate("fixed-angle-30", &dir);
+    let before = std::fs::read(&recording).unwrap();
+    let linked = dir.join("linked.csv");
+    std::os::unix::fs::symlink(&recording, &linked).unwrap();
+    let hard = dir.join("hard.out");
+    std::fs::hard_link(&recording, &hard).unwrap();
+    let r = recording.to_str().unwrap();
+    for target in [r, linked.to_str().unwrap(), hard.to_str().unwrap()] {
+        let out = jointlab(&["angles", r, "-o", target]);
+        assert_eq!(out.status.code(), Some(1), "angles -o {target}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("would replace it"));
+        let out = jointlab(&["summary", dir.to_str().unwrap(), "-o", target]);
+        assert_eq!(out.status.code(), Some(1), "summary -o {target}");
+    }
+    assert_eq!(
+        std::fs::read(&recording).unwrap(),
+        before,
+        "the recording is untouched"
+    );
+    let out = jointlab(&["summary", dir.to_str().unwrap(), "--jobs", "100000"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("1..=256")
+            || String::from_utf8_lossy(&out.stderr).contains("256")
+    );
+}

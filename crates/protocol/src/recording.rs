@@ -80,15 +80,42 @@ impl Metadata {
     /// Checks the known keys; the error says which key and why.
     fn validate(&self, key: &str, value: &str) -> Result<(), String> {
         match key {
-            "acc_lsb_per_g" | "gyro_lsb_per_dps" | "mag_ut_per_lsb" => parse_positive(value)
-                .map(|_| ())
-                .ok_or_else(|| alloc::format!("{key}={value:?} is not a positive number")),
+            "acc_lsb_per_g" | "gyro_lsb_per_dps" | "mag_ut_per_lsb" => {
+                let (low, high) = plausible_scale(key);
+                match parse_positive(value) {
+                    Some(v) if (low..=high).contains(&v) => Ok(()),
+                    Some(_) => Err(alloc::format!(
+                        "{key}={:?} is outside {low:e} to {high:e}: no sensor has that scale",
+                        shortened(value)
+                    )),
+                    None => Err(alloc::format!(
+                        "{key}={:?} is not a positive number",
+                        shortened(value)
+                    )),
+                }
+            }
             "hand" | "forearm" => parse_id(value)
                 .map(|_| ())
                 .ok_or_else(|| alloc::format!("{key}={value:?} is not a two-digit sensor id")),
             _ => Ok(()),
         }
     }
+}
+
+/// The range a scale key's value may take: wide enough for any 8- to
+/// 24-bit sensor at any full scale, narrow enough that a typo or a
+/// hostile file cannot turn every sample into noise or infinity.
+fn plausible_scale(key: &str) -> (f64, f64) {
+    match key {
+        "acc_lsb_per_g" => (1.0, 1e7),
+        "gyro_lsb_per_dps" => (1e-2, 1e6),
+        _ => (1e-5, 1e3),
+    }
+}
+
+/// At most 40 characters of a value, for a message.
+fn shortened(value: &str) -> alloc::string::String {
+    value.chars().take(40).collect()
 }
 
 fn parse_positive(value: &str) -> Option<f64> {
@@ -194,6 +221,12 @@ impl RecordingParser {
     pub fn parse_line(&mut self, line: &[u8]) -> Result<Item, RecordingError> {
         self.line += 1;
         let line = line.strip_suffix(b"\r").unwrap_or(line);
+        // A byte-order mark (what Excel writes for "CSV UTF-8") opens the file, not its text.
+        let line = if self.line == 1 {
+            line.strip_prefix(b"\xef\xbb\xbf").unwrap_or(line)
+        } else {
+            line
+        };
         if line.is_empty() {
             return Ok(Item::Skipped);
         }
@@ -533,6 +566,30 @@ mod tests {
         assert_eq!(rec.malformed.get(Malformed::FieldCount), 1);
         assert_eq!(rec.malformed_lines, [(1, Malformed::FieldCount)]);
         assert_eq!(rec.sensor_ids().len(), 2);
+    }
+
+    #[test]
+    fn a_byte_order_mark_opens_the_file_and_nowhere_else() {
+        let text = format!("\u{feff}# patient=CP-01\n{HEADER}\n10,11,1,2,3,4,5,6,7,8,9,10\n");
+        let rec = Recording::parse(text.as_bytes()).unwrap();
+        assert_eq!(rec.metadata.get("patient"), Some("CP-01"));
+        assert_eq!(rec.rows.len(), 1);
+        let text = format!("\u{feff}{HEADER}\n10,11,1,2,3,4,5,6,7,8,9,10\n");
+        assert_eq!(Recording::parse(text.as_bytes()).unwrap().rows.len(), 1);
+    }
+
+    #[test]
+    fn scales_no_sensor_has_are_refused_with_their_key() {
+        for line in [
+            "# gyro_lsb_per_dps=1e-308\n",
+            "# acc_lsb_per_g=1e308\n",
+            "# gyro_lsb_per_dps=NaN\n",
+            "# acc_lsb_per_g=inf\n",
+        ] {
+            let err = Recording::parse(line.as_bytes()).unwrap_err();
+            assert!(err.message.contains("_lsb_per_"), "{line}: {}", err.message);
+        }
+        assert!(Recording::parse(b"# gyro_lsb_per_dps=16.4\n# acc_lsb_per_g=2048\n").is_ok());
     }
 
     #[test]

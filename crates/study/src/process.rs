@@ -34,10 +34,12 @@ pub fn format_sensor(c: &SensorCalibration) -> String {
 pub fn parse_sensor(text: &str) -> Result<SensorCalibration, String> {
     let v: Vec<f64> = text
         .split(';')
-        .map(|x| {
-            x.trim()
-                .parse::<f64>()
-                .map_err(|_| format!("{x:?} is not a number"))
+        .map(|x| match x.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(format!(
+                "{:?} is not a finite number",
+                x.chars().take(40).collect::<String>()
+            )),
         })
         .collect::<Result<_, _>>()?;
     let [ox, oy, oz, sx, sy, sz, gx, gy, gz] = v.as_slice() else {
@@ -49,6 +51,13 @@ pub fn parse_sensor(text: &str) -> Result<SensorCalibration, String> {
     if [sx, sy, sz].iter().any(|s| !(0.5..=1.5).contains(*s)) {
         return Err("an accelerometer scale outside 0.5..1.5".into());
     }
+    // Beyond these no unit is miscalibrated: the file is broken.
+    if [ox, oy, oz].iter().any(|o| o.abs() > 0.5) {
+        return Err("an accelerometer offset beyond 0.5 g".into());
+    }
+    if [gx, gy, gz].iter().any(|b| b.abs() > 50.0) {
+        return Err("a gyroscope bias beyond 50 deg/s".into());
+    }
     Ok(SensorCalibration {
         accel_offset_g: [*ox, *oy, *oz],
         accel_scale: [*sx, *sy, *sz],
@@ -56,13 +65,25 @@ pub fn parse_sensor(text: &str) -> Result<SensorCalibration, String> {
     })
 }
 
-/// The pair offsets in a recording's metadata (0 where absent).
+/// The largest table or zero offset taken, deg: beyond it the value is
+/// not an offset of a wrist but a broken file.
+pub const MAX_OFFSET_DEG: f64 = 180.0;
+
+/// The pair offsets in a recording's metadata (0 where absent); a value
+/// that is not a finite angle of at most [`MAX_OFFSET_DEG`] is refused.
 pub fn pair_calibration(metadata: &Metadata) -> Result<Calibration, String> {
     let number = |key: &str| -> Result<f64, String> {
         metadata.get(key).map_or(Ok(0.0), |v| {
-            v.trim()
-                .parse()
-                .map_err(|_| format!("metadata {key}={v:?} is not a number of degrees"))
+            let shown: String = v.chars().take(40).collect();
+            match v.trim().parse::<f64>() {
+                Ok(x) if x.is_finite() && x.abs() <= MAX_OFFSET_DEG => Ok(x),
+                Ok(_) => Err(format!(
+                    "metadata {key}={shown:?} is not an angle of at most {MAX_OFFSET_DEG} degrees"
+                )),
+                Err(_) => Err(format!(
+                    "metadata {key}={shown:?} is not a number of degrees"
+                )),
+            }
         })
     };
     Ok(Calibration {
@@ -114,6 +135,25 @@ pub fn range_of_motion(trial: &Trial, recording: &Recording) -> Option<RangeOfMo
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn offsets_and_sensor_calibrations_that_are_no_angle_are_refused() {
+        for value in ["NaN", "inf", "-inf", "1e308", "400"] {
+            let mut m = Metadata::default();
+            m.set("zero_offset_deg", value);
+            assert!(pair_calibration(&m).is_err(), "zero_offset_deg={value}");
+            let mut m = Metadata::default();
+            m.set("table_offset_deg", value);
+            assert!(pair_calibration(&m).is_err(), "table_offset_deg={value}");
+        }
+        let mut m = Metadata::default();
+        m.set("zero_offset_deg", "-12.5");
+        assert_eq!(pair_calibration(&m).unwrap().zero_offset_deg, -12.5);
+        assert!(parse_sensor("NaN;0;0;1;1;1;0;0;0").is_err());
+        assert!(parse_sensor("0;0;0;1;1;1;0;0;1e308").is_err());
+        assert!(parse_sensor("2;0;0;1;1;1;0;0;0").is_err());
+        assert!(parse_sensor("0.01;0;0;1;1;1;0.5;0;0").is_ok());
+    }
 
     #[test]
     fn a_sensor_calibration_round_trips_and_bad_ones_are_named() {

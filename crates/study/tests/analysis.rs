@@ -148,3 +148,50 @@ fn fast_shaking_is_flagged_as_saturation_and_a_clean_rig_is_not() {
         report.flags
     );
 }
+
+/// A 3 s cut at 0:20 on both sensors reads "at 0:20" for each, though the
+/// forearm sensor's own clock started 123 s after the hand's.
+#[test]
+fn each_sensors_gap_is_timed_on_the_trials_clock() {
+    use jointlab_fusion::SensorSeries;
+    let series = |own_start_ms: i64| {
+        let mut s = SensorSeries::default();
+        for k in 0..3000i64 {
+            let t = k * 10;
+            if (20_000..23_000).contains(&t) {
+                continue;
+            }
+            s.timestamp_ms.push(own_start_ms + t);
+            // The common time base: the hand's host time, 5 s after the page's start.
+            s.aligned_ms.push(5_000.0 + t as f64);
+            s.accel_g.push([0.0, 0.0, 1.0]);
+            s.gyro_dps.push([0.0; 3]);
+        }
+        s
+    };
+    let input = TwoSensorInput {
+        hand: series(0),
+        forearm: series(123_000),
+        scale: jointlab_protocol::Scale::THESIS,
+    };
+    let angles = AngleSeries {
+        samples: (0..3000)
+            .map(|k| AngleSample {
+                time_s: k as f64 / 100.0,
+                flexion_deg: 0.0,
+                deviation_deg: 0.0,
+            })
+            .collect(),
+        ..Default::default()
+    };
+    let flags = jointlab_study::analysis::quality::flags(None, &input, &angles);
+    let gaps: Vec<&str> = flags
+        .iter()
+        .filter(|f| f.kind == FlagKind::Gap)
+        .map(|f| f.text.as_str())
+        .collect();
+    assert_eq!(gaps.len(), 2, "{gaps:?}");
+    for (gap, role) in gaps.iter().zip(["hand", "forearm"]) {
+        assert!(gap.contains(role) && gap.contains("at 0:20"), "{gap}");
+    }
+}

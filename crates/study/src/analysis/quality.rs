@@ -103,11 +103,25 @@ pub fn flags(trial: Option<&Trial>, input: &TwoSensorInput, series: &AngleSeries
             ));
         }
     }
+    // A sample's place in the trial, s: the hand's own clock from its first
+    // sample (the output's time base); the forearm's through the common time
+    // base, since its own clock starts anywhere.
+    let hand_first_aligned = input.hand.aligned_ms.first().copied();
+    let trial_s = |s: &jointlab_fusion::SensorSeries, k: usize| -> f64 {
+        if std::ptr::eq(s, &input.hand) {
+            (s.timestamp_ms[k] - first_ms) as f64 / 1000.0
+        } else {
+            match (s.aligned_ms.get(k), hand_first_aligned) {
+                (Some(at), Some(first)) => (at - first) / 1000.0,
+                _ => (s.timestamp_ms[k] - s.timestamp_ms[0]) as f64 / 1000.0,
+            }
+        }
+    };
     for (role, s) in [("hand", &input.hand), ("forearm", &input.forearm)] {
-        for pair in s.timestamp_ms.windows(2) {
+        for (k, pair) in s.timestamp_ms.windows(2).enumerate() {
             let gap = pair[1] - pair[0];
             if gap > GAP_REPORTED_MS {
-                let at_s = (pair[0] - first_ms) as f64 / 1000.0;
+                let at_s = trial_s(s, k);
                 out.push(flag(
                     FlagKind::Gap,
                     Some(at_s),
@@ -121,8 +135,8 @@ pub fn flags(trial: Option<&Trial>, input: &TwoSensorInput, series: &AngleSeries
         }
         let limit = SATURATION_COUNTS / input.scale.gyro_lsb_per_dps;
         for episode in saturation_episodes(s, limit) {
-            let at_s = (s.timestamp_ms[episode.first] - first_ms) as f64 / 1000.0;
-            let until_s = (s.timestamp_ms[episode.last] - first_ms) as f64 / 1000.0;
+            let at_s = trial_s(s, episode.first);
+            let until_s = trial_s(s, episode.last);
             out.push(flag(
                 FlagKind::Saturation,
                 Some(at_s),
