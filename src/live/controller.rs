@@ -28,7 +28,11 @@ pub enum Source {
 
 struct Connection {
     port: SerialPort,
+    /// The port's reader, so a disconnect can end a read the port never answers.
+    reader: web_sys::ReadableStreamDefaultReader,
     stop: Rc<Cell<bool>>,
+    /// Set by the read loop once it has released the reader's lock.
+    released: Rc<Cell<bool>>,
 }
 
 /// A cheap, copyable handle (all fields are arena handles).
@@ -86,7 +90,10 @@ impl LiveController {
             snapshot: RwSignal::new(LiveSnapshot::default()),
             source: RwSignal::new(Source::None),
             message: RwSignal::new(None),
-            baud: RwSignal::new(serial::DEFAULT_BAUD),
+            // The rate chosen before on this device, so a granted port reopens at it.
+            baud: RwSignal::new(
+                crate::store::settings::baud(&serial::BAUD_RATES).unwrap_or(serial::DEFAULT_BAUD),
+            ),
             zero_here_deg: RwSignal::new(None),
             offsets_deg: RwSignal::new((0.0, 0.0)),
             recording,
@@ -215,14 +222,30 @@ impl LiveController {
         });
     }
 
-    /// Closes the serial connection cleanly (cancel the reader, release, close).
+    /// Closes the serial connection cleanly: the reader cancelled (a read
+    /// waiting on a silent port ends with it), its lock released by the
+    /// read loop, then the port closed. A port that will not close is said.
     pub fn disconnect(&self) {
         if let Some(connection) = self.connection.try_update_value(Option::take).flatten() {
             connection.stop.set(true);
+            let controller = *self;
             leptos::task::spawn_local(async move {
-                // The read loop cancels its reader and releases the lock; then close.
-                gloo_timers::future::TimeoutFuture::new(50).await;
-                serial::close(&connection.port).await;
+                serial::cancel(&connection.reader).await;
+                // The loop releases the lock in its own task: wait for it (briefly).
+                for _ in 0..50 {
+                    if connection.released.get() {
+                        break;
+                    }
+                    gloo_timers::future::TimeoutFuture::new(10).await;
+                }
+                match serial::close(&connection.port).await {
+                    Ok(()) => controller
+                        .message
+                        .set(Some("Disconnected from the receiver.".into())),
+                    Err(why) => controller.message.set(Some(format!(
+                        "The receiver's port did not close ({why}): unplug it and plug it in again."
+                    ))),
+                }
             });
         }
         if self.source.get_untracked() == Source::Serial {
@@ -250,19 +273,24 @@ impl LiveController {
         }
         self.session.update_value(LiveSession::reset);
         let stop = Rc::new(Cell::new(false));
+        let released = Rc::new(Cell::new(false));
+        let reader = serial::reader(&port);
         self.connection.set_value(Some(Connection {
             port: port.clone(),
+            reader: reader.clone(),
             stop: stop.clone(),
+            released: released.clone(),
         }));
         self.source.set(Source::Serial);
         self.message.set(Some("Connected to the receiver.".into()));
         let session = self.session;
         let recording = self.recording;
-        let result = serial::read_loop(&port, stop.clone(), move |bytes| {
+        let result = serial::read_loop(reader, stop.clone(), move |bytes| {
             let now = now_ms();
             session.update_value(|s| s.feed_with(bytes, now, |p| recording.on_packet(p, now)));
         })
         .await;
+        released.set(true);
         if !stop.get() {
             // Not asked to stop: the device went away or the stream ended.
             self.connection.set_value(None);
@@ -271,7 +299,7 @@ impl LiveController {
                 .err()
                 .unwrap_or_else(|| SerialError::Lost("the stream ended".into()));
             self.message.set(Some(error.message()));
-            serial::close(&port).await;
+            let _ = serial::close(&port).await;
         }
     }
 }

@@ -27,6 +27,9 @@ pub const USB_FILTERS: &[(u16, Option<u16>)] = &[
 /// The default baud rate of the thesis's dongle.
 pub const DEFAULT_BAUD: u32 = 115_200;
 
+/// Baud rates a USB-serial dongle commonly uses (the project's own: 500000).
+pub const BAUD_RATES: [u32; 6] = [9_600, 38_400, 57_600, 115_200, 230_400, 500_000];
+
 /// Every failure, in words a clinician can act on.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum SerialError {
@@ -128,15 +131,24 @@ pub async fn open(port: &SerialPort, baud: u32) -> Result<(), SerialError> {
         .map_err(|e| SerialError::Busy(describe(&e).1))
 }
 
-/// Reads until the stream ends, `stop` is set, or the device goes away;
-/// each chunk goes to `on_bytes`. Releases the reader's lock either way.
+/// The reader of an open port (it holds the stream's lock until released).
+pub fn reader(port: &SerialPort) -> ReadableStreamDefaultReader {
+    port.readable().get_reader().unchecked_into()
+}
+
+/// Cancels `reader`: a read waiting on a silent port ends at once.
+pub async fn cancel(reader: &ReadableStreamDefaultReader) {
+    let _ = wasm_bindgen_futures::JsFuture::from(reader.cancel()).await;
+}
+
+/// Reads `reader` until the stream ends, `stop` is set, or the device
+/// goes away; each chunk goes to `on_bytes`. Releases the reader's lock
+/// either way.
 pub async fn read_loop(
-    port: &SerialPort,
+    reader: ReadableStreamDefaultReader,
     stop: Rc<Cell<bool>>,
     mut on_bytes: impl FnMut(&[u8]),
 ) -> Result<(), SerialError> {
-    let readable = port.readable();
-    let reader: ReadableStreamDefaultReader = readable.get_reader().unchecked_into();
     let result = loop {
         if stop.get() {
             let _ = wasm_bindgen_futures::JsFuture::from(reader.cancel()).await;
@@ -164,10 +176,14 @@ pub async fn read_loop(
     result
 }
 
-/// Closes a port, ignoring a port that is already gone.
-pub async fn close(port: &SerialPort) {
+/// Closes a port; the browser's reason when it will not (a port already
+/// gone closes without one).
+pub async fn close(port: &SerialPort) -> Result<(), String> {
     let promise: js_sys::Promise = port.close().unchecked_into();
-    let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
+    wasm_bindgen_futures::JsFuture::from(promise)
+        .await
+        .map(|_| ())
+        .map_err(|e| describe(&e).1)
 }
 
 /// Calls `on_change(connected)` on the `connect` and `disconnect` events.

@@ -5,8 +5,7 @@ use crate::components::TrialTypesEditor;
 use crate::live::controller::LiveController;
 use leptos::prelude::*;
 
-/// Baud rates a USB-serial dongle commonly uses.
-const BAUD_RATES: [u32; 6] = [9_600, 38_400, 57_600, 115_200, 230_400, 500_000];
+use crate::live::serial::BAUD_RATES;
 
 #[component]
 pub fn SettingsPage() -> impl IntoView {
@@ -18,6 +17,7 @@ pub fn SettingsPage() -> impl IntoView {
             <select id="baud" data-testid="baud" on:change=move |e| {
                 if let Ok(baud) = event_target_value(&e).parse() {
                     controller.baud.set(baud);
+                    crate::store::settings::set_baud(baud);
                 }
             }>
                 {BAUD_RATES
@@ -25,7 +25,7 @@ pub fn SettingsPage() -> impl IntoView {
                     .map(|b| view! { <option value=b.to_string() selected=move || controller.baud.get() == b>{b.to_string()}</option> })
                     .collect_view()}
             </select>
-            <p class="muted">"Applies the next time the receiver is connected."</p>
+            <p class="muted">"Kept on this device; applies the next time the receiver is connected (the project's own receiver: 500000)."</p>
             <TrialTypesEditor />
             <DeleteEverything />
         </section>

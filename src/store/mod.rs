@@ -6,6 +6,7 @@
 mod operations;
 mod quota;
 mod schema;
+pub mod settings;
 
 pub use operations::{Store, StoreError};
 pub use quota::{estimate, request_persistence, StorageEstimate};

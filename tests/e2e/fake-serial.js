@@ -35,7 +35,8 @@ window.__installFakeSerial = function install(data) {
     state.total = ends.length;
   });
   const { requestError, openError } = data;
-  const state = { requestOptions: null, baudRate: null, granted: false, opens: 0, position: 0 };
+  // A grant outlives a reload, as the browser's does (per tab here).
+  const state = { requestOptions: null, baudRate: null, granted: sessionStorage.getItem('__fakeSerialGranted') === '1', opens: 0, closes: 0, position: 0 };
 
   class FakePort extends EventTarget {
     constructor() {
@@ -74,8 +75,11 @@ window.__installFakeSerial = function install(data) {
       });
     }
     async close() {
+      // As a real port: a stream still locked by its reader cannot be closed.
+      if (this.readable && this.readable.locked) throw new TypeError("Failed to execute 'close' on 'SerialPort': Cannot cancel a locked stream");
       clearInterval(this.timer);
       this.readable = null;
+      state.closes += 1;
     }
   }
 
@@ -85,6 +89,7 @@ window.__installFakeSerial = function install(data) {
     state.requestOptions = options ?? null;
     if (requestError) throw new DOMException('No port selected by the user.', requestError);
     state.granted = true;
+    sessionStorage.setItem('__fakeSerialGranted', '1');
     return port;
   };
   serial.getPorts = async () => (state.granted && !state.unplugged ? [port] : []);

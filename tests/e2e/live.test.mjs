@@ -151,3 +151,29 @@ test('a cancelled picker and a busy port each get a plain message, and nothing f
   assert.match(await busy.getByTestId('connection-message').textContent(), /in use by another program or tab, or permission was refused/);
   await busy.close();
 });
+
+test('a silent port disconnects cleanly, and a reload reopens the granted port at the baud rate chosen', async () => {
+  jointlab('simulate', '--scenario', 'fixed-angle-60', '--seed', '4', '-o', work);
+  // Three seconds of lines, then silence: the reader waits on a port that says nothing.
+  const replay = replayOf(join(work, 'fixed-angle-60.rec.csv')).filter(([offset]) => offset < 3000);
+  const page = await pageWithFakeSerial(app.context, replay);
+  await page.goto(app.server.url);
+  await page.getByTestId('nav-settings').click();
+  await page.getByTestId('baud').selectOption('500000');
+  await page.getByTestId('nav-live').click();
+  await page.getByTestId('connect').click();
+  await page.waitForSelector('[data-testid="sensor-status-11"][data-state="online"]', { timeout: 5000 });
+  assert.equal(await page.evaluate(() => window.__fakeSerial.baudRate), 500000);
+  await page.waitForSelector('[data-testid="sensor-status-11"][data-state="stale"]', { timeout: 10000 });
+  await page.getByTestId('disconnect').click();
+  await page.getByTestId('connection-message').filter({ hasText: 'Disconnected from the receiver' }).waitFor({ timeout: 5000 });
+  assert.equal(await page.evaluate(() => window.__fakeSerial.closes), 1, 'the port closed');
+
+  // A reload: the granted port reopens by itself, at the rate chosen before.
+  await page.reload();
+  await page.getByTestId('connection-message').filter({ hasText: 'Connected to the receiver' }).waitFor({ timeout: 5000 });
+  assert.equal(await page.evaluate(() => window.__fakeSerial.baudRate), 500000);
+  await page.getByTestId('nav-settings').click();
+  assert.equal(await page.getByTestId('baud').inputValue(), '500000');
+  await page.close();
+});
