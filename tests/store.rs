@@ -78,6 +78,16 @@ async fn patients_trials_and_chunks_round_trip() {
     assert_eq!(store.chunks(trial_id).await.unwrap().len(), 3);
     assert_eq!(store.trials_of(id).await.unwrap().len(), 2);
 
+    // Nothing of a trial being recorded can be deleted: not the trial, not its patient.
+    let refused = store.delete_trial(trial_id).await.unwrap_err();
+    assert!(refused.to_string().contains("being recorded"), "{refused}");
+    assert!(store.delete_patient(id).await.is_err());
+    assert_eq!(store.chunks(trial_id).await.unwrap().len(), 3, "all kept");
+    for t in [trial_id, other] {
+        let mut done = store.trial(t).await.unwrap().unwrap();
+        done.status = TrialStatus::Complete;
+        store.save_trial(&done).await.unwrap();
+    }
     store.delete_trial(trial_id).await.unwrap();
     assert!(store.trial(trial_id).await.unwrap().is_none());
     assert!(store.chunks(trial_id).await.unwrap().is_empty());
