@@ -32,6 +32,8 @@ test('a 60-minute two-sensor trial stores, reloads and exports', { timeout: 6000
   await page.reload();
   started = Date.now();
   await page.getByTestId('nav-trials').click();
+  // After a reload no patient is chosen for the user.
+  await page.getByTestId('trials-patient').selectOption({ label: 'CP-HOUR' });
   const row = page.locator('[data-testid^="trial-"][data-status="imported"]').first();
   await row.waitFor({ timeout: 60000 });
   const reloadS = (Date.now() - started) / 1000;
