@@ -47,8 +47,11 @@ pub struct WristStream {
     /// Which joint model the angles follow ([`super::watch`]).
     watch: ModelWatch,
     /// The refit turned the mounting from the contract's further than
-    /// leaves the zero known ([`Mounting::zero_known`]).
+    /// leaves the zero known ([`Mounting::zero_known`]), in two adoptions
+    /// running (one early fit on a few seconds can be that far off alone).
     zero_unknown: bool,
+    /// Adoptions running whose mounting leaves the zero unknown.
+    turned_adoptions: u8,
     scratch: Vec<SensorEstimate>,
 }
 
@@ -75,6 +78,7 @@ impl WristStream {
             refit: None,
             watch: ModelWatch::default(),
             zero_unknown: false,
+            turned_adoptions: 0,
             scratch: Vec::new(),
         }
     }
@@ -162,10 +166,14 @@ impl WristStream {
             self.zero_unknown = self.refit.is_some()
                 && self.watch.model() == JointModel::Wrist
                 && !self.watch.caveats().deviation_not_measured
-                && !self.combiner.mounting().zero_known();
+                && self.turned_adoptions >= 2;
             if unfit {
                 sample.quality.confidence = sample.quality.confidence.min(UNIDENTIFIED_CONFIDENCE);
-            } else if self.zero_unknown {
+            } else if self.zero_unknown
+                || (self.refit.is_some() && !self.combiner.mounting().zero_known())
+            {
+                // The confidence falls with the first such fit; the words
+                // wait for a second to agree.
                 sample.quality.confidence = sample.quality.confidence.min(ZERO_UNKNOWN_CONFIDENCE);
             }
             // The two-axis model gives no angle before the first axis fit's
@@ -232,6 +240,11 @@ impl WristStream {
         };
         if let Some(mounting) = refit.observe(pair, self.combiner.mounting()) {
             self.combiner.set_mounting(mounting);
+            self.turned_adoptions = if mounting.zero_known() {
+                0
+            } else {
+                self.turned_adoptions.saturating_add(1)
+            };
         }
     }
 
