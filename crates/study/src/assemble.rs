@@ -2,7 +2,7 @@
 //! in order. The Recording CSV export is this text as is, so it holds the
 //! rows exactly as they were stored.
 
-use crate::model::{Chunk, Gap, Trial};
+use crate::model::{one_line, Chunk, Gap, Trial};
 use jointlab_protocol::recording::{Metadata, Recording, RecordingError, HEADER};
 use std::fmt::Write;
 
@@ -103,11 +103,6 @@ fn gaps_value(gaps: &[Gap]) -> String {
         .map(|g| format!("{:.3}s+{:.3}s", g.at_s, g.length_s))
         .collect::<Vec<_>>()
         .join(";")
-}
-
-/// Metadata values are one line each.
-fn one_line(text: &str) -> String {
-    text.split(['\r', '\n']).collect::<Vec<_>>().join(" ")
 }
 
 /// The chunks in `seq` order, checked against the trial record.

@@ -286,7 +286,7 @@ impl Marker {
     /// What a reader sees beside the marker's line: an event's own text,
     /// else its kind ("repetition", "tap", "event").
     pub fn label(&self) -> String {
-        let text = self.text.split(['\r', '\n']).collect::<Vec<_>>().join(" ");
+        let text = one_line(&self.text);
         let text = text.trim();
         if text.is_empty() {
             self.kind.label().to_string()
@@ -385,6 +385,14 @@ pub struct Trial {
 }
 
 impl Trial {
+    /// The notes on one line, trimmed, as the exports print them; `None`
+    /// when there are none.
+    pub fn notes_line(&self) -> Option<String> {
+        let notes = one_line(&self.notes);
+        let notes = notes.trim();
+        (!notes.is_empty()).then(|| notes.to_string())
+    }
+
     /// A new trial of `patient_id`, started at `started_epoch_ms`, with no
     /// data yet; `source` is `serial`, `demo` or `file NAME`.
     pub fn new(
@@ -645,4 +653,10 @@ pub struct UnitRecord {
     pub sensor: String,
     pub evidence: jointlab_fusion::wrist::UnitEvidence,
     pub updated_epoch_ms: f64,
+}
+
+/// Text on one line: each line break becomes a space (a metadata value, a
+/// CSV comment or a workbook cell holds one line).
+pub(crate) fn one_line(text: &str) -> String {
+    text.split(['\r', '\n']).collect::<Vec<_>>().join(" ")
 }

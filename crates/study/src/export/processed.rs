@@ -36,14 +36,8 @@ pub fn processed_csv(
         let _ = writeln!(out, "# caveat={sentence}");
     }
     // The trial's notes and markers, as the trial view lists them.
-    let notes = t
-        .trial
-        .notes
-        .split(['\r', '\n'])
-        .collect::<Vec<_>>()
-        .join(" ");
-    if !notes.trim().is_empty() {
-        let _ = writeln!(out, "# notes={}", notes.trim());
+    if let Some(notes) = t.trial.notes_line() {
+        let _ = writeln!(out, "# notes={notes}");
     }
     for m in &t.trial.markers {
         let _ = writeln!(

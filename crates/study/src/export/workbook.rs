@@ -48,14 +48,8 @@ pub fn workbook(
         if !caveats.is_empty() {
             sheet.write_string(4, 0, caveats.join(" / "))?;
         }
-        let notes = t
-            .trial
-            .notes
-            .split(['\r', '\n'])
-            .collect::<Vec<_>>()
-            .join(" ");
-        if !notes.trim().is_empty() {
-            sheet.write_string(1, 3, format!("notes: {}", notes.trim()))?;
+        if let Some(notes) = t.trial.notes_line() {
+            sheet.write_string(1, 3, format!("notes: {notes}"))?;
         }
         for (col, name) in ["time_s", "flexion_deg", "deviation_deg", "marker"]
             .iter()
