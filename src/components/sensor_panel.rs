@@ -2,7 +2,7 @@
 //! shape as well as colour), role, rate, loss, last seen and battery.
 
 use crate::live::controller::LiveController;
-use crate::live::LinkState;
+use crate::live::{LinkState, LiveSnapshot, SensorView};
 use jointlab_fusion::Roles;
 use jointlab_protocol::SensorId;
 use leptos::prelude::*;
@@ -22,13 +22,51 @@ pub fn SensorPanel(controller: LiveController) -> impl IntoView {
     }
 }
 
+/// A piece of sensor `id`'s view: recomputed at each refresh, passed on
+/// (and written to the page) only when it changes.
+fn piece<T>(
+    snapshot: RwSignal<LiveSnapshot>,
+    id: SensorId,
+    of: impl Fn(Option<&SensorView>) -> T + Send + Sync + 'static,
+) -> Memo<T>
+where
+    T: PartialEq + Send + Sync + 'static,
+{
+    Memo::new(move |_| snapshot.with(|s| of(s.sensor(id))))
+}
+
 #[component]
 fn SensorCard(id: SensorId, controller: LiveController) -> impl IntoView {
     let snapshot = controller.snapshot;
-    let view_of = move || snapshot.with(|s| s.sensor(id).cloned());
-    let state = move || view_of().map_or(LinkState::Offline, |v| v.state);
-    let flash = move || view_of().is_some_and(|v| v.flash);
-    let role = move || view_of().and_then(|v| v.role).unwrap_or("unassigned");
+    let state = piece(snapshot, id, |v| v.map_or(LinkState::Offline, |v| v.state));
+    let flash = piece(snapshot, id, |v| v.is_some_and(|v| v.flash));
+    let role = piece(snapshot, id, |v| {
+        v.and_then(|v| v.role).unwrap_or("unassigned")
+    });
+    let packets = piece(snapshot, id, |v| v.map_or(0, |v| v.packets));
+    let rate = piece(snapshot, id, |v| {
+        v.map(|v| format!("{:.1} Hz", v.rate_hz))
+            .unwrap_or_default()
+    });
+    let loss = piece(snapshot, id, |v| {
+        v.map(|v| format!("{:.1} %", v.loss_percent))
+            .unwrap_or_default()
+    });
+    let seen = piece(snapshot, id, |v| {
+        v.map(|v| format!("{:.1} s ago", v.since_last_ms / 1000.0))
+            .unwrap_or_default()
+    });
+    let battery = piece(snapshot, id, |v| {
+        v.and_then(|v| v.battery_percent)
+            .map_or("unknown".to_owned(), |b| format!("{b} %"))
+    });
+    let history = piece(snapshot, id, |v| {
+        match v.map_or(0, |v| v.calibrated_from_trials) {
+            0 => "none yet (after its first trial)".to_owned(),
+            1 => "from 1 earlier trial".to_owned(),
+            n => format!("from {n} earlier trials"),
+        }
+    });
     let make_hand = move |_| {
         let forearm =
             snapshot.with_untracked(|s| s.sensors.iter().map(|v| v.id).find(|&other| other != id));
@@ -39,39 +77,33 @@ fn SensorCard(id: SensorId, controller: LiveController) -> impl IntoView {
     view! {
         <article class="sensor-card">
             <div
-                class=move || format!("light {} {}", state().as_str(), if flash() { "flash" } else { "" })
+                class=move || format!("light {} {}", state.get().as_str(), if flash.get() { "flash" } else { "" })
                 data-testid=format!("sensor-status-{id}")
-                data-state=move || state().as_str()
-                data-packets=move || view_of().map_or(0, |v| v.packets).to_string()
+                data-state=move || state.get().as_str()
+                data-packets=move || packets.get().to_string()
                 role="img"
-                aria-label=move || format!("sensor {id}: {}", state().label())
+                aria-label=move || format!("sensor {id}: {}", state.get().label())
             >
-                <span class="light-shape" aria-hidden="true">{move || match state() {
+                <span class="light-shape" aria-hidden="true">{move || match state.get() {
                     LinkState::Online => "●",
                     LinkState::Stale => "◐",
                     LinkState::Offline => "○",
                 }}</span>
-                <span class="light-text">{move || state().label()}</span>
+                <span class="light-text">{move || state.get().label()}</span>
             </div>
             <h3>"Sensor " {id.to_string()}</h3>
-            <p class="role">"Role: " <strong>{role}</strong></p>
+            <p class="role">"Role: " <strong>{move || role.get()}</strong></p>
             <dl class="stats">
                 <dt>"Rate"</dt>
-                <dd>{move || view_of().map(|v| format!("{:.1} Hz", v.rate_hz)).unwrap_or_default()}</dd>
+                <dd>{move || rate.get()}</dd>
                 <dt>"Loss"</dt>
-                <dd>{move || view_of().map(|v| format!("{:.1} %", v.loss_percent)).unwrap_or_default()}</dd>
+                <dd>{move || loss.get()}</dd>
                 <dt>"Last seen"</dt>
-                <dd>{move || view_of().map(|v| format!("{:.1} s ago", v.since_last_ms / 1000.0)).unwrap_or_default()}</dd>
+                <dd>{move || seen.get()}</dd>
                 <dt>"Battery"</dt>
-                <dd>{move || view_of().and_then(|v| v.battery_percent).map_or("unknown".to_owned(), |b| format!("{b} %"))}</dd>
+                <dd>{move || battery.get()}</dd>
                 <dt>"Self-calibration"</dt>
-                <dd data-testid=format!("sensor-history-{id}")>{move || {
-                    match view_of().map_or(0, |v| v.calibrated_from_trials) {
-                        0 => "none yet (after its first trial)".to_owned(),
-                        1 => "from 1 earlier trial".to_owned(),
-                        n => format!("from {n} earlier trials"),
-                    }
-                }}</dd>
+                <dd data-testid=format!("sensor-history-{id}")>{move || history.get()}</dd>
             </dl>
             <IntervalPlot id controller />
             <button type="button" class="small" on:click=make_hand>"Make this the hand"</button>

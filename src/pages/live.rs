@@ -12,28 +12,52 @@ pub fn LivePage() -> impl IntoView {
     let rec = expect_context::<crate::study::RecordingController>();
     let (show_all, set_show_all) = signal(false);
     let snapshot = controller.snapshot;
-    let latest = move || snapshot.with(|s| s.latest);
-    let quality = move || snapshot.with(|s| s.latest_quality);
-    let malformed = move || snapshot.with(|s| s.malformed.total());
-    let dongle = move || snapshot.with(|s| s.dongle);
-    let model = move || snapshot.with(|s| s.model);
-    let caveats = move || snapshot.with(|s| s.caveats);
+    // Each piece of the snapshot the page shows, passed on (and written to
+    // the page) only when it changes.
+    let latest = Memo::new(move |_| snapshot.with(|s| s.latest));
+    let latest = move || latest.get();
+    let has_latest = Memo::new(move |_| latest().is_some());
+    let quality = Memo::new(move |_| snapshot.with(|s| s.latest_quality));
+    let quality = move || quality.get();
+    let malformed = Memo::new(move |_| snapshot.with(|s| s.malformed.total()));
+    let dongle = Memo::new(move |_| snapshot.with(|s| s.dongle));
+    let caveats = Memo::new(move |_| snapshot.with(|s| s.caveats));
     // While the joint is still being identified, no number is shown.
-    let identifying = move || quality().is_some_and(|q| q.identifying);
-    let model = move || {
+    let identifying = Memo::new(move |_| quality().is_some_and(|q| q.identifying));
+    let identifying = move || identifying.get();
+    let model = Memo::new(move |_| {
         if identifying() {
             JointModel::Identifying
         } else {
-            model()
+            snapshot.with(|s| s.model)
         }
-    };
+    });
+    let model = move || model.get();
     // A lost receiver or sensor: no number, the reason in its place.
     let lost = Memo::new(move |_| {
-        latest()?;
+        if !has_latest.get() {
+            return None;
+        }
         if controller.source.get() == Source::None {
             return Some("Receiver disconnected: no data is arriving".to_owned());
         }
         snapshot.with(|s| s.signal_lost())
+    });
+    let quality_text = Memo::new(move |_| {
+        if lost.get().is_some() {
+            String::new()
+        } else {
+            quality().map(describe_quality).unwrap_or_default()
+        }
+    });
+    let confidence = Memo::new(move |_| {
+        quality()
+            .map(|q| format!("{:.2}", q.confidence))
+            .unwrap_or_default()
+    });
+    let wasm_memory = Memo::new(move |_| {
+        snapshot.track();
+        wasm_memory_bytes()
     });
     let lost = move || lost.get();
     view! {
@@ -65,7 +89,7 @@ pub fn LivePage() -> impl IntoView {
                     class="live-angle"
                     class:provisional=identifying
                     class:lost=move || lost().is_some()
-                    data-state=move || if lost().is_some() { "lost" } else if identifying() { "identifying" } else if latest().is_some() { "live" } else { "none" }
+                    data-state=move || if lost().is_some() { "lost" } else if identifying() { "identifying" } else if has_latest.get() { "live" } else { "none" }
                     role=move || lost().is_some().then_some("alert")
                     data-testid="live-angle"
                     data-time-s=move || latest().map(|a| format!("{:.3}", a.time_s)).unwrap_or_default()
@@ -82,17 +106,17 @@ pub fn LivePage() -> impl IntoView {
                 <span
                     class="live-quality"
                     data-testid="live-quality"
-                    data-confidence=move || quality().map(|q| format!("{:.2}", q.confidence)).unwrap_or_default()
+                    data-confidence=move || confidence.get()
                 >
-                    {move || if lost().is_some() { String::new() } else { quality().map(describe_quality).unwrap_or_default() }}
+                    {move || quality_text.get()}
                 </span>
                 <span class="live-model" data-testid="live-model" data-model=move || format!("{:?}", model()).to_lowercase() role="status">
-                    {move || latest().map(|_| capitalised(model().describe())).unwrap_or_default()}
+                    {move || if has_latest.get() { capitalised(model().describe()) } else { String::new() }}
                 </span>
                 <span class="live-zero">
                     <button type="button" data-testid="zero-here"
                         title="Make the angle shown now the zero, for the live view and the next trials"
-                        disabled=move || latest().is_none() || identifying() || lost().is_some() || rec.is_recording_now()
+                        disabled=move || !has_latest.get() || identifying() || lost().is_some() || rec.is_recording_now()
                         on:click=move |_| { controller.zero_here(); }>"Zero here"</button>
                     <button type="button" data-testid="zero-clear" hidden=move || controller.zero_here_deg.get().is_none()
                         disabled=move || rec.is_recording_now()
@@ -110,17 +134,17 @@ pub fn LivePage() -> impl IntoView {
                     </span>
                 </span>
                 <ul class="live-caveats" data-testid="live-caveats">
-                    {move || caveats().iter().map(|c| view! { <li>{capitalised(c.sentence())}</li> }).collect_view()}
+                    {move || caveats.get().iter().map(|c| view! { <li>{capitalised(c.sentence())}</li> }).collect_view()}
                 </ul>
             </div>
             <RecordingBar />
             <AnglePlot snapshot />
             <SensorPanel controller />
-            <p class="muted" data-testid="malformed-count" data-wasm-memory-bytes=move || { snapshot.track(); wasm_memory_bytes() }>
-                {move || format!("Malformed lines skipped: {}", malformed())}
+            <p class="muted" data-testid="malformed-count" data-wasm-memory-bytes=move || wasm_memory.get()>
+                {move || format!("Malformed lines skipped: {}", malformed.get())}
             </p>
-            <p class="muted" data-testid="dongle-report" hidden=move || dongle().is_none()>
-                {move || dongle().map(|d| format!(
+            <p class="muted" data-testid="dongle-report" hidden=move || dongle.get().is_none()>
+                {move || dongle.get().map(|d| format!(
                     "Receiver: {} packets received, {} corrupted, {} dropped on the radio link",
                     d.received, d.corrupted, d.dropped
                 ))}
