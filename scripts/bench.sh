@@ -3,6 +3,10 @@
 #   scripts/bench.sh            all of them
 #   scripts/bench.sh peers      the accuracy table with the open peers (VQF,
 #                               qmt), and the VQF golden vectors regenerated
+#   scripts/bench.sh live [DIST...]
+#                               the live view's main-thread busy share with
+#                               four sensors, for each build in turns, beside
+#                               the harness's floor (goal: under 15 %)
 # Figures go to standard output; the README quotes them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,6 +25,15 @@ if [ "${1:-}" = peers ]; then
   rm -rf "$work"
   echo "== accuracy with the peers (jointlab bench accuracy --peers)"
   cargo run --release --quiet -p jointlab-cli -- bench accuracy --peers "$python"
+  exit 0
+fi
+
+if [ "${1:-}" = live ]; then
+  shift
+  cargo build --release --quiet -p jointlab-cli --locked
+  [ $# -gt 0 ] || trunk build --release
+  echo "== the live view's main thread, four sensors at 100 Hz (scripts/dev/profile-live.mjs)"
+  node scripts/dev/profile-live.mjs "$@"
   exit 0
 fi
 

@@ -220,11 +220,11 @@ export async function readPortInPage(page) {
 }
 
 /**
- * The long tasks the test harness and the browser make on their own: the
- * same replay through the same fake port for `seconds`, read by
- * [`readPortInPage`] on an empty page, with JointLab not running. Resolves
- * to the long tasks' durations, ms. The live view's own long tasks can only
- * be judged against this.
+ * What the test harness and the browser cost on their own: the same replay
+ * through the same fake port for `seconds`, read by [`readPortInPage`] on
+ * an empty page, with JointLab not running. Resolves to `{ tasks, busy_percent }`:
+ * the long tasks' durations (ms) and the main thread's busy share over
+ * those seconds. The live view's own figures can only be judged against these.
  */
 export async function harnessFloor(context, lines, seconds) {
   const server = await serveEmptyPage();
@@ -233,11 +233,16 @@ export async function harnessFloor(context, lines, seconds) {
     await page.goto(server.url);
     await readPortInPage(page);
     await page.waitForTimeout(2000);
+    const cdp = await context.newCDPSession(page);
+    await cdp.send('Performance.enable');
+    const busy = async () => Object.fromEntries((await cdp.send('Performance.getMetrics')).metrics.map((x) => [x.name, x.value])).TaskDuration;
     const before = await page.evaluate(() => window.__longTasks.length);
+    const [start, wallStart] = [await busy(), Date.now()];
     await page.waitForTimeout(seconds * 1000);
+    const [end, wallEnd] = [await busy(), Date.now()];
     const tasks = await page.evaluate((n) => window.__longTasks.slice(n), before);
     if ((await page.evaluate(() => window.__bytes)) === 0) throw new Error('the empty page read nothing from the fake port');
-    return tasks;
+    return { tasks, busy_percent: (100 * (end - start) * 1000) / (wallEnd - wallStart) };
   } finally {
     await page.close();
     await server.close();
