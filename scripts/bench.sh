@@ -7,7 +7,8 @@
 #                               the live view's main-thread busy share with
 #                               four sensors, for each build in turns, beside
 #                               the harness's floor (goal: under 15 %)
-# Figures go to standard output; the README quotes them.
+# Figures go to standard output; docs/performance.md and docs/accuracy.md
+# quote them with the command that gave each.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/env.sh
