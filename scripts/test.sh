@@ -52,6 +52,9 @@ cargo build --release -p jointlab-cli --locked
 step "end-to-end tests (Playwright, headless Chromium)"
 node --test --test-concurrency=1 tests/e2e/
 
+step "docs/accuracy.md holds what the code gives (scripts/accuracy-doc.sh --check)"
+scripts/accuracy-doc.sh --check
+
 step "fuzz the decoder and the Recording CSV reader (${FUZZ_SECONDS:=30} s each)"
 scripts/fuzz.sh "$FUZZ_SECONDS"
 
