@@ -91,11 +91,18 @@ test('no patient is chosen for the user; the one recorded shows on every page, a
   const items = page.getByTestId('marker-item');
   assert.equal(await items.count(), 1);
   assert.match(await items.first().textContent(), /^0:\d\d\.\d repetition$/);
-  // And in the angles file a collaborator opens.
-  const [file] = await Promise.all([page.waitForEvent('download'), rows.nth(1).getByTestId('export-processed').click()]);
-  const text = readFileSync(await file.path(), 'utf8');
-  assert.match(text, /^# notes=cast removed last week$/m);
-  assert.match(text, /^# marker=\d+\.\d{3},repetition,repetition$/m);
+  // And in the angles file a collaborator opens: the marker always, the
+  // notes (free text) only when identity is included.
+  const processed = async () => {
+    const [file] = await Promise.all([page.waitForEvent('download'), rows.nth(1).getByTestId('export-processed').click()]);
+    return readFileSync(await file.path(), 'utf8');
+  };
+  const plain = await processed();
+  assert.match(plain, /^# marker=\d+\.\d{3},repetition,repetition$/m);
+  assert.doesNotMatch(plain, /cast removed/, 'no notes in a de-identified export');
+  await page.getByTestId('export-identifying').check();
+  assert.match(await processed(), /^# notes=cast removed last week$/m);
+  await page.getByTestId('export-identifying').uncheck();
   // The second trial's view says it has none.
   await rows.nth(0).getByTestId('trial-open').click();
   await page.getByTestId('trial-notes').filter({ hasText: 'No notes.' }).waitFor();

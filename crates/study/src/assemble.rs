@@ -45,8 +45,30 @@ impl std::fmt::Display for AssembleError {
     }
 }
 
-/// The trial's metadata lines: the contract's keys first, then the study's,
-/// then an imported file's own (unknown keys kept).
+/// The keys of a trial's own metadata (a file's, its calibrations') that a
+/// de-identified export carries, besides `calibration_ID`: what processing
+/// needs, nothing that could name or date anyone. An identifying export
+/// carries every key the trial holds.
+pub const DEIDENTIFIED_KEYS: [&str; 5] = [
+    "acc_lsb_per_g",
+    "gyro_lsb_per_dps",
+    "mag_ut_per_lsb",
+    "table_offset_deg",
+    "zero_offset_deg",
+];
+
+/// Whether a de-identified export may carry the trial's own `key`.
+fn deidentified_key(key: &str) -> bool {
+    DEIDENTIFIED_KEYS.contains(&key)
+        || key
+            .strip_prefix("calibration_")
+            .is_some_and(|id| jointlab_protocol::SensorId::parse(id.as_bytes()).is_some())
+}
+
+/// The trial's metadata lines: the roles and the trial's own keys (only
+/// [`DEIDENTIFIED_KEYS`] and the sensor calibrations unless `disclosure`
+/// is identifying), then the study's. Notes, names and dates go out only
+/// when identifying: notes are free text.
 pub fn metadata(
     trial: &Trial,
     patient_code: &str,
@@ -54,6 +76,10 @@ pub fn metadata(
     identity: &Identity,
 ) -> Metadata {
     let mut m = processing_metadata(trial);
+    if !disclosure.identifying {
+        m.entries
+            .retain(|(k, _)| matches!(k.as_str(), "hand" | "forearm") || deidentified_key(k));
+    }
     m.set("patient", one_line(patient_code));
     m.set("trial_type", one_line(&trial.trial_type));
     m.set("status", trial.status.label());
@@ -63,10 +89,10 @@ pub fn metadata(
     if !trial.gaps.is_empty() {
         m.set("gaps", gaps_value(&trial.gaps));
     }
-    if !trial.notes.trim().is_empty() {
-        m.set("notes", one_line(&trial.notes));
-    }
     if disclosure.identifying {
+        if !trial.notes.trim().is_empty() {
+            m.set("notes", one_line(&trial.notes));
+        }
         if let Some(name) = &identity.name {
             m.set("patient_name", one_line(name));
         }

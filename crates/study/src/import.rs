@@ -4,7 +4,7 @@
 
 use crate::model::{Chunk, Trial, TrialStatus};
 use crate::process;
-use jointlab_protocol::recording::{Recording, RecordingWriter};
+use jointlab_protocol::recording::{Recording, RecordingWriter, Row};
 use jointlab_protocol::summary::sensor_stats;
 use std::fmt;
 
@@ -129,6 +129,9 @@ pub fn import(
         })
         .cloned()
         .collect();
+    // Host times relative to the first row's, as a live trial stores them:
+    // a file's own origin may be a wall clock, which dates the trial.
+    let origin_ms = recording.rows.iter().find_map(|r| r.host_ms);
     let chunks: Vec<Chunk> = recording
         .rows
         .chunks(ROWS_PER_CHUNK)
@@ -136,8 +139,12 @@ pub fn import(
         .map(|(seq, rows)| {
             let mut writer = RecordingWriter::rows_only(String::new());
             for row in rows {
+                let row = Row {
+                    host_ms: row.host_ms.zip(origin_ms).map(|(h, o)| relative_ms(h, o)),
+                    ..*row
+                };
                 writer
-                    .write_row(row)
+                    .write_row(&row)
                     .expect("writing to a String cannot fail");
             }
             Chunk {
@@ -155,4 +162,10 @@ pub fn import(
         chunks,
         warnings,
     })
+}
+
+/// `host_ms` from `origin_ms`, to the microsecond (a browser's clock
+/// gives no finer), so the text stays short: 10 ms, not 10.000000000005821.
+fn relative_ms(host_ms: f64, origin_ms: f64) -> f64 {
+    ((host_ms - origin_ms) * 1000.0).round() / 1000.0
 }

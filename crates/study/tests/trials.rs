@@ -118,7 +118,10 @@ fn exports_are_de_identified_unless_asked() {
             "{secret} leaked into a de-identified export"
         );
     }
-    assert!(csv.contains("# notes=first line second line\n"));
+    assert!(
+        !csv.contains("first line"),
+        "notes are free text: only in identifying exports"
+    );
     let recording = Recording::parse(csv.as_bytes()).unwrap();
     assert_eq!(recording.metadata.get("patient"), Some("CP-01"));
     let first_ms = recording.rows[0].host_ms.unwrap();
@@ -131,6 +134,7 @@ fn exports_are_de_identified_unless_asked() {
     assert!(
         csv.contains("# patient_name=Ada Example")
             && csv.contains("# started_at=2026-12-13T10:00:00Z")
+            && csv.contains("# notes=first line second line\n")
     );
 }
 
@@ -166,7 +170,12 @@ fn processed_summary_workbook_and_bundle() {
         identity: &identity,
     };
 
-    let text = processed::processed_csv(t, Method::Best, &series, Disclosure::default());
+    let plain = processed::processed_csv(t, Method::Best, &series, Disclosure::default());
+    assert!(
+        !plain.contains("first visit"),
+        "no notes unless identifying"
+    );
+    let text = processed::processed_csv(t, Method::Best, &series, Disclosure { identifying: true });
     let header_at = text
         .lines()
         .position(|l| l == "time_s,flexion_deg,deviation_deg")
@@ -213,7 +222,13 @@ fn processed_summary_workbook_and_bundle() {
     assert_eq!(cell("range_deg"), format!("{:.2}", rom.range_deg));
     assert!(!headers.iter().any(|h| h == "started_at"));
 
-    let xlsx = workbook::workbook(&[t], &[Some(&series)], "best", Disclosure::default()).unwrap();
+    let xlsx = workbook::workbook(
+        &[t],
+        &[Some(&series)],
+        "best",
+        Disclosure { identifying: true },
+    )
+    .unwrap();
     let mut book = zip::ZipArchive::new(std::io::Cursor::new(xlsx)).unwrap();
     let mut sheets = String::new();
     book.by_name("xl/workbook.xml")
@@ -275,7 +290,135 @@ fn an_export_imports_back_to_the_same_rows() {
     assert!(imported.trial.rom.is_some());
     let again = assemble::recording(&imported.trial, &imported.chunks).unwrap();
     let original = Recording::parse(csv.as_bytes()).unwrap();
-    assert_eq!(again.rows, original.rows);
+    // The same packets, their host times from the first row's.
+    let origin = original.rows[0].host_ms.unwrap();
+    assert_eq!(again.rows.len(), original.rows.len());
+    for (a, o) in again.rows.iter().zip(&original.rows) {
+        assert_eq!(a.packet, o.packet);
+        let (a, o) = (a.host_ms.unwrap(), o.host_ms.unwrap() - origin);
+        assert!((a - o).abs() <= 5e-4, "{a} against {o}");
+    }
+}
+
+#[test]
+fn identity_does_not_survive_an_export_and_import_into_a_de_identified_export() {
+    let (lines, _) = simulated("pan-tilt-250ms", 6.0);
+    let (mut trial, chunks, _) = record(&lines);
+    trial.notes = "seen with her mother Grace".into();
+    let identity = Identity {
+        name: Some("Ada Example".into()),
+        birth_date: Some("2015-04-30".into()),
+        started_at: Some("2026-12-13T10:00:00Z".into()),
+    };
+    // Exported with identity, then a site's own key and a wall-clock origin
+    // for host times added by another tool.
+    let named = assemble::metadata(&trial, "CP-01", Disclosure { identifying: true }, &identity);
+    let csv = assemble::recording_csv(&named, &trial, &chunks).unwrap();
+    let csv = format!("# clinic=St Example's\n{csv}");
+    let recording = Recording::parse(csv.as_bytes()).unwrap();
+    let epoch_origin_ms = 1.797e12;
+    let mut shifted = String::new();
+    for line in csv.lines() {
+        match line.split_once(',') {
+            Some((host, rest)) if host.parse::<f64>().is_ok() => {
+                let host = host.parse::<f64>().unwrap() + epoch_origin_ms;
+                shifted.push_str(&format!("{host},{rest}\n"));
+            }
+            _ => shifted.push_str(&format!("{line}\n")),
+        }
+    }
+    assert_eq!(
+        Recording::parse(shifted.as_bytes()).unwrap().rows.len(),
+        recording.rows.len()
+    );
+
+    let imported = import("CP-01.csv", shifted.as_bytes(), 3, "Imported", 1.8e12).unwrap();
+    let mut trial = imported.trial;
+    trial.id = Some(9);
+    let again = assemble::recording(&trial, &imported.chunks).unwrap();
+    trial.rom = process::range_of_motion(&trial, &again);
+    let series = process::angles(&trial, &again, Method::Best).unwrap();
+    let nobody = Identity::default();
+    let t = TrialRef {
+        trial: &trial,
+        patient_code: "CP-01",
+        identity: &nobody,
+    };
+    let plain = Disclosure::default();
+    let meta = assemble::metadata(&trial, "CP-01", plain, &nobody);
+    let raw = assemble::recording_csv(&meta, &trial, &imported.chunks).unwrap();
+    let angles = processed::processed_csv(t, Method::Best, &series, plain);
+    let table = summary::summary_csv(&[t], plain);
+    let book = workbook::workbook(&[t], &[Some(&series)], "best", plain).unwrap();
+    let entries = vec![
+        bundle::Entry {
+            path: "recordings/CP-01.csv".into(),
+            bytes: raw.clone().into_bytes(),
+        },
+        bundle::Entry {
+            path: "processed/CP-01.csv".into(),
+            bytes: angles.into_bytes(),
+        },
+        bundle::Entry {
+            path: "summary.csv".into(),
+            bytes: table.into_bytes(),
+        },
+        bundle::Entry {
+            path: "CP-01.xlsx".into(),
+            bytes: book,
+        },
+    ];
+    let zipped = bundle::bundle(&entries).unwrap();
+    // Every file of the bundle, and every part of the workbook in it.
+    let mut parts = Vec::new();
+    let mut archive = zip::ZipArchive::new(std::io::Cursor::new(zipped)).unwrap();
+    for i in 0..archive.len() {
+        let mut part = archive.by_index(i).unwrap();
+        let name = part.name().map(|n| n.to_string()).unwrap_or_default();
+        let mut bytes = Vec::new();
+        part.read_to_end(&mut bytes).unwrap();
+        if name.ends_with(".xlsx") {
+            let mut book = zip::ZipArchive::new(std::io::Cursor::new(bytes)).unwrap();
+            for j in 0..book.len() {
+                let mut inner = book.by_index(j).unwrap();
+                let inner_name = inner.name().map(|n| n.to_string()).unwrap_or_default();
+                let mut bytes = Vec::new();
+                inner.read_to_end(&mut bytes).unwrap();
+                parts.push((format!("{name}/{inner_name}"), bytes));
+            }
+        } else {
+            parts.push((name, bytes));
+        }
+    }
+    assert!(parts.len() > 8, "{} parts", parts.len());
+    let secrets = [
+        "Ada",
+        "2015-04-30",
+        "2026-12-13",
+        "Grace",
+        "St Example",
+        "clinic",
+        "patient_name",
+        "birth_date",
+        "started_at",
+        "179700",
+    ];
+    for (name, bytes) in &parts {
+        let text = String::from_utf8_lossy(bytes);
+        for secret in secrets {
+            assert!(
+                !text.contains(secret),
+                "{secret} in {name} of a de-identified export"
+            );
+        }
+    }
+    let back = Recording::parse(raw.as_bytes()).unwrap();
+    assert_eq!(
+        back.rows[0].host_ms,
+        Some(0.0),
+        "times from the trial's start"
+    );
+    assert_eq!(back.metadata.get("hand"), Some("11"));
 }
 
 #[test]

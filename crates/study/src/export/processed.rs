@@ -35,8 +35,9 @@ pub fn processed_csv(
     for sentence in series.caveats.iter().map(|c| c.sentence()) {
         let _ = writeln!(out, "# caveat={sentence}");
     }
-    // The trial's notes and markers, as the trial view lists them.
-    if let Some(notes) = t.trial.notes_line() {
+    // The trial's markers, as the trial view lists them; its notes (free
+    // text, which may name anyone) only when identifying.
+    if let Some(notes) = t.trial.notes_line().filter(|_| disclosure.identifying) {
         let _ = writeln!(out, "# notes={notes}");
     }
     for m in &t.trial.markers {

@@ -27,7 +27,9 @@ pub fn workbook(
         for (col, cell) in summary::cells(*t, disclosure).iter().enumerate() {
             let (r, c) = (row as u32 + 1, col as u16);
             match cell.parse::<f64>() {
-                Ok(number) if !cell.is_empty() && col != 0 => sheet.write_number(r, c, number)?,
+                // A cell that reads as a finite number is one ("NaN" or "inf" as a
+                // trial type stays text).
+                Ok(number) if number.is_finite() && col != 0 => sheet.write_number(r, c, number)?,
                 _ => sheet.write_string(r, c, cell)?,
             };
         }
@@ -48,7 +50,8 @@ pub fn workbook(
         if !caveats.is_empty() {
             sheet.write_string(4, 0, caveats.join(" / "))?;
         }
-        if let Some(notes) = t.trial.notes_line() {
+        // Notes are free text, which may name anyone: only when identifying.
+        if let Some(notes) = t.trial.notes_line().filter(|_| disclosure.identifying) {
             sheet.write_string(1, 3, format!("notes: {notes}"))?;
         }
         for (col, name) in ["time_s", "flexion_deg", "deviation_deg", "marker"]
