@@ -6,13 +6,23 @@ use anyhow::{bail, Context, Result};
 use flate2::read::MultiGzDecoder;
 use jointlab_protocol::recording::{self, ReadError, Recording};
 use std::fs::File;
-use std::io::{BufRead, BufReader};
+use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 
 const GZIP_MAGIC: [u8; 2] = [0x1f, 0x8b];
 
+/// The most bytes one recording is read to, once decompressed: about 24
+/// hours of two sensors at 100 Hz (some 60 bytes a row). A larger file, or
+/// a small one that inflates past it (a gzip bomb), is refused, so its
+/// rows never fill the memory.
+pub const MAX_RECORDING_BYTES: u64 = 1 << 30;
+
 /// Reads a recording; a file with no data row at all is an error.
 pub fn read_recording(path: &Path) -> Result<Recording> {
+    read_capped(path, MAX_RECORDING_BYTES)
+}
+
+fn read_capped(path: &Path, cap: u64) -> Result<Recording> {
     let shown = path.display();
     let file = File::open(path).with_context(|| format!("{shown}: cannot open"))?;
     let mut reader = BufReader::with_capacity(1 << 16, file);
@@ -28,7 +38,16 @@ pub fn read_recording(path: &Path) -> Result<Recording> {
     } else {
         Box::new(reader)
     };
-    let recording = recording::read(input).map_err(|error| match error {
+    let mut input = input.take(cap + 1);
+    let read = recording::read(&mut input);
+    if input.limit() == 0 {
+        bail!(
+            "{shown}: more than {} MiB{}: not read as one recording (split it, or check it is one)",
+            cap >> 20,
+            if compressed { " once decompressed" } else { "" }
+        );
+    }
+    let recording = read.map_err(|error| match error {
         ReadError::Io(e) => anyhow::Error::new(e).context(format!("{shown}: cannot read")),
         ReadError::Format(e) => anyhow::anyhow!("{shown}: {e}"),
     })?;
@@ -110,4 +129,38 @@ pub fn refuse_overwriting(out: &Path, inputs: &[PathBuf]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::Write;
+
+    #[test]
+    fn a_file_that_inflates_past_the_cap_is_refused_naming_it() {
+        let dir = std::env::temp_dir().join(format!("jointlab-cap-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let row = "10,11,1,2,3,4,5,6,7,8,9,10\n";
+        let text = format!("{}\n{}", recording::HEADER, row.repeat(100_000));
+        let path = dir.join("bomb.csv.gz");
+        let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+        gz.write_all(text.as_bytes()).unwrap();
+        let packed = gz.finish().unwrap();
+        assert!(
+            packed.len() < (1 << 20) / 8,
+            "{} bytes packed",
+            packed.len()
+        );
+        std::fs::write(&path, packed).unwrap();
+        let err = read_capped(&path, 1 << 20).unwrap_err().to_string();
+        assert!(err.contains("more than 1 MiB once decompressed"), "{err}");
+        assert!(err.starts_with(&path.display().to_string()), "{err}");
+        // The same file under a cap it fits is read whole.
+        assert_eq!(read_capped(&path, 4 << 20).unwrap().rows.len(), 100_000);
+        let plain = dir.join("big.csv");
+        std::fs::write(&plain, &text).unwrap();
+        let err = read_capped(&plain, 1 << 20).unwrap_err().to_string();
+        assert!(err.contains("more than 1 MiB: not read"), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -1,4 +1,4 @@
-//! The Recording CSV (`contracts.md` section 2): a trial's raw data on disk.
+//! The Recording CSV (`docs/formats.md`): a trial's raw data on disk.
 //!
 //! ```text
 //! # key=value           optional metadata lines, any number, first
@@ -94,9 +94,9 @@ impl Metadata {
                     )),
                 }
             }
-            "hand" | "forearm" => parse_id(value)
-                .map(|_| ())
-                .ok_or_else(|| alloc::format!("{key}={value:?} is not a two-digit sensor id")),
+            "hand" | "forearm" => parse_id(value).map(|_| ()).ok_or_else(|| {
+                alloc::format!("{key}={:?} is not a two-digit sensor id", shortened(value))
+            }),
             _ => Ok(()),
         }
     }
@@ -113,9 +113,18 @@ fn plausible_scale(key: &str) -> (f64, f64) {
     }
 }
 
-/// At most 40 characters of a value, for a message.
-fn shortened(value: &str) -> alloc::string::String {
-    value.chars().take(40).collect()
+/// The most characters of its input a message quotes.
+pub const QUOTED_CHARS: usize = 200;
+
+/// At most [`QUOTED_CHARS`] characters of `text`, with "…" where it was
+/// cut: what a message quotes of its input.
+fn shortened(text: &str) -> String {
+    let mut chars = text.chars();
+    let mut out: String = chars.by_ref().take(QUOTED_CHARS).collect();
+    if chars.next().is_some() {
+        out.push('…');
+    }
+    out
 }
 
 fn parse_positive(value: &str) -> Option<f64> {
@@ -230,6 +239,9 @@ impl RecordingParser {
         if line.is_empty() {
             return Ok(Item::Skipped);
         }
+        if self.form == Form::Undecided && line.contains(&b'\r') {
+            return Err(self.error(CR_ONLY.into()));
+        }
         if line[0] == b'#' {
             if self.form != Form::Undecided {
                 return Ok(Item::Skipped);
@@ -243,7 +255,7 @@ impl RecordingParser {
                 if columns.join(",") != HEADER {
                     return Err(self.error(alloc::format!(
                         "the header must be `{HEADER}`, found `{}`",
-                        header.escape_default()
+                        shortened(&header.escape_default().to_string())
                     )));
                 }
                 self.form = Form::Header;
@@ -292,6 +304,24 @@ impl RecordingParser {
             .map_err(|message| self.error(message))?;
         self.metadata.entries.push((key.into(), value.into()));
         Ok(())
+    }
+
+    /// A line longer than a reader keeps, given as its first bytes: a
+    /// metadata line cannot be read (its value would be cut), a data row
+    /// is malformed, a comment is skipped.
+    pub fn parse_cut_line(&mut self, start: &[u8]) -> Result<Item, RecordingError> {
+        self.line += 1;
+        if self.form == Form::Undecided && start.contains(&b'\r') {
+            return Err(self.error(CR_ONLY.into()));
+        }
+        match start.first() {
+            Some(b'#') if self.form == Form::Undecided => Err(self.error(alloc::format!(
+                "a metadata line longer than {} KiB: not read",
+                MAX_FILE_LINE_BYTES / 1024
+            ))),
+            Some(b'#') => Ok(Item::Skipped),
+            _ => Ok(Item::Malformed(Malformed::TooLong)),
+        }
     }
 
     fn error(&self, message: String) -> RecordingError {
@@ -445,6 +475,14 @@ impl Recording {
     }
 }
 
+/// The longest line a file reader keeps, bytes: a data row is under 100,
+/// a metadata line at most a trial's notes. A longer line is read past,
+/// not kept ([`RecordingBuilder::cut_line`]).
+pub const MAX_FILE_LINE_BYTES: usize = 64 * 1024;
+
+/// What a file whose lines end in a carriage return alone is told.
+const CR_ONLY: &str = "the lines end with a carriage return alone (an old Mac format): save the file with LF or CRLF line ends";
+
 /// Collects a [`Recording`] line by line (shared by the in-memory and file readers).
 #[derive(Default)]
 pub struct RecordingBuilder {
@@ -454,7 +492,20 @@ pub struct RecordingBuilder {
 
 impl RecordingBuilder {
     pub fn line(&mut self, line: &[u8]) -> Result<(), RecordingError> {
-        match self.parser.parse_line(line)? {
+        let item = self.parser.parse_line(line)?;
+        self.take(item);
+        Ok(())
+    }
+
+    /// A line longer than [`MAX_FILE_LINE_BYTES`], given as its first bytes.
+    pub fn cut_line(&mut self, start: &[u8]) -> Result<(), RecordingError> {
+        let item = self.parser.parse_cut_line(start)?;
+        self.take(item);
+        Ok(())
+    }
+
+    fn take(&mut self, item: Item) {
+        match item {
             Item::Row(row) => self.recording.rows.push(row),
             Item::Malformed(reason) => {
                 self.recording.malformed.add(reason);
@@ -466,7 +517,6 @@ impl RecordingBuilder {
             }
             Item::Metadata | Item::Header | Item::Skipped => {}
         }
-        Ok(())
     }
 
     pub fn finish(mut self) -> Recording {
@@ -481,15 +531,48 @@ impl RecordingBuilder {
 pub fn read(mut input: impl std::io::BufRead) -> Result<Recording, ReadError> {
     let mut builder = RecordingBuilder::default();
     let mut line = Vec::with_capacity(128);
-    loop {
-        line.clear();
-        if input.read_until(b'\n', &mut line)? == 0 {
-            break;
+    while let Some(cut) = read_bounded_line(&mut input, &mut line, MAX_FILE_LINE_BYTES)? {
+        if cut {
+            builder.cut_line(&line)?;
+        } else {
+            builder.line(&line)?;
         }
-        let text = line.strip_suffix(b"\n").unwrap_or(&line);
-        builder.line(text)?;
     }
     Ok(builder.finish())
+}
+
+/// Reads one line into `line`, its newline left out, keeping at most `max`
+/// bytes of it and reading past the rest. `None` at the end of the input,
+/// else whether the line was cut.
+#[cfg(feature = "std")]
+fn read_bounded_line(
+    input: &mut impl std::io::BufRead,
+    line: &mut Vec<u8>,
+    max: usize,
+) -> std::io::Result<Option<bool>> {
+    line.clear();
+    let (mut cut, mut any) = (false, false);
+    loop {
+        let buffer = match input.fill_buf() {
+            Ok(buffer) => buffer,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        if buffer.is_empty() {
+            return Ok(any.then_some(cut));
+        }
+        any = true;
+        let end = buffer.iter().position(|&b| b == b'\n');
+        let part = &buffer[..end.unwrap_or(buffer.len())];
+        let room = max.saturating_sub(line.len());
+        cut |= part.len() > room;
+        line.extend_from_slice(&part[..part.len().min(room)]);
+        let used = end.map_or(buffer.len(), |i| i + 1);
+        input.consume(used);
+        if end.is_some() {
+            return Ok(Some(cut));
+        }
+    }
 }
 
 /// Reading a recording file failed.
@@ -633,5 +716,102 @@ mod tests {
         let rec = Recording::parse(text.as_bytes()).unwrap();
         assert_eq!(rec.rows.len(), 1);
         assert_eq!(rec.malformed.total(), 0);
+    }
+
+    /// The file reader, as `jointlab` uses it.
+    fn read_text(text: &[u8]) -> Result<Recording, RecordingError> {
+        match read(std::io::BufReader::with_capacity(4096, text)) {
+            Ok(rec) => Ok(rec),
+            Err(ReadError::Format(e)) => Err(e),
+            Err(ReadError::Io(e)) => panic!("{e}"),
+        }
+    }
+
+    #[test]
+    fn a_huge_data_row_is_read_past_and_counted_not_kept() {
+        let row = "10,11,1,2,3,4,5,6,7,8,9,10\n";
+        let huge = "7".repeat(3 * MAX_FILE_LINE_BYTES);
+        let text = format!("{HEADER}\n{row}{huge}\n{row}");
+        let rec = read_text(text.as_bytes()).unwrap();
+        assert_eq!(rec.rows.len(), 2, "the rows either side are read");
+        assert_eq!(rec.malformed.get(Malformed::TooLong), 1);
+        assert_eq!(rec.malformed_lines, vec![(3, Malformed::TooLong)]);
+        // Of the huge line, only the first MAX_FILE_LINE_BYTES are held.
+        let mut input = std::io::BufReader::with_capacity(4096, text.as_bytes());
+        let mut line = Vec::new();
+        let cuts: Vec<(bool, usize)> = core::iter::from_fn(|| {
+            read_bounded_line(&mut input, &mut line, MAX_FILE_LINE_BYTES)
+                .unwrap()
+                .map(|cut| (cut, line.len()))
+        })
+        .collect();
+        assert_eq!(
+            cuts,
+            vec![
+                (false, HEADER.len()),
+                (false, row.len() - 1),
+                (true, MAX_FILE_LINE_BYTES),
+                (false, row.len() - 1)
+            ]
+        );
+        assert!(
+            line.capacity() < 2 * MAX_FILE_LINE_BYTES,
+            "{} bytes held",
+            line.capacity()
+        );
+    }
+
+    #[test]
+    fn a_metadata_line_too_long_to_keep_is_an_error_naming_its_line() {
+        let text = format!(
+            "# a=b\n# notes={}\n{HEADER}\n",
+            "x".repeat(MAX_FILE_LINE_BYTES)
+        );
+        let err = read_text(text.as_bytes()).unwrap_err();
+        assert_eq!(err.line, 2);
+        assert!(err.message.contains("longer than 64 KiB"), "{err}");
+        // Under the limit it is kept whole.
+        let notes = "x".repeat(MAX_FILE_LINE_BYTES - 10);
+        let text = format!("# notes={notes}\n{HEADER}\n10,11,1,2,3,4,5,6,7,8,9,10\n");
+        assert_eq!(
+            read_text(text.as_bytes()).unwrap().metadata.get("notes"),
+            Some(notes.as_str())
+        );
+    }
+
+    #[test]
+    fn carriage_return_line_ends_are_named_not_quoted() {
+        let rows = "10,11,1,2,3,4,5,6,7,8,9,10\r".repeat(50_000);
+        let text = format!("# hand=11\r{HEADER}\r{rows}");
+        for err in [
+            read_text(text.as_bytes()).unwrap_err(),
+            Recording::parse(text.as_bytes()).unwrap_err(),
+        ] {
+            assert_eq!(err.line, 1);
+            assert!(err.message.contains("carriage return alone"), "{err}");
+            assert!(
+                err.to_string().len() < 300,
+                "{} bytes",
+                err.to_string().len()
+            );
+        }
+    }
+
+    #[test]
+    fn a_message_quotes_at_most_200_characters_of_its_input() {
+        let long = "y".repeat(10_000);
+        let header = format!("host_ms,{long}\n");
+        let hand = format!("# hand={long}\n{HEADER}\n");
+        let scale = format!("# acc_lsb_per_g={long}\n{HEADER}\n");
+        for text in [header, hand, scale] {
+            let err = read_text(text.as_bytes()).unwrap_err();
+            let shown = err.to_string();
+            assert!(shown.contains('…'), "{shown}");
+            assert!(
+                shown.chars().filter(|&c| c == 'y').count() <= QUOTED_CHARS,
+                "{shown}"
+            );
+            assert_eq!(err, Recording::parse(text.as_bytes()).unwrap_err());
+        }
     }
 }
