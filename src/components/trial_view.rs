@@ -207,7 +207,7 @@ pub fn TrialView(trial: Trial) -> impl IntoView {
                     "Patient " <strong data-testid="report-patient">{patient_code}</strong>
                     {format!(" · recorded {} · {:.1} s · {} samples", local_time(trial.started_epoch_ms), trial.duration_s, trial.samples)}
                 </p>
-                <p class="muted">{format!("Method: best (JointLab {}), angles per contracts.md: {CONVENTION}", env!("CARGO_PKG_VERSION"))}</p>
+                <p class="muted">{format!("Method: best (JointLab {}), angles: {CONVENTION}", env!("CARGO_PKG_VERSION"))}</p>
             </header>
             <p class="error" role="alert">{move || error.get().unwrap_or_default()}</p>
             <div class="toolbar no-print">

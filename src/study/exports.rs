@@ -93,7 +93,7 @@ impl StudyState {
         Ok((store, patient))
     }
 
-    /// The trial's Recording CSV (contracts.md section 2), rows exactly as stored.
+    /// The trial's Recording CSV (docs/formats.md), rows exactly as stored.
     pub fn export_recording(&self, trial: Trial, disclosure: Disclosure) {
         let state = *self;
         leptos::task::spawn_local(async move {

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// A Recording CSV (contracts.md section 2), optionally gzip-compressed.
+    /// A Recording CSV (docs/formats.md), optionally gzip-compressed.
     recording: PathBuf,
     /// `best` (default): the project's most accurate method; `thesis`: the thesis's chapter 5 algorithm.
     #[arg(long, default_value = "best", value_parser = parse_method)]
@@ -51,7 +51,7 @@ pub fn run(args: &Args) -> Result<()> {
     let recording = read_recording(&args.recording)?;
     let roles = Roles::resolve(&recording, args.hand, args.forearm)
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.recording.display()))?;
-    // Calibrations recorded in the file's metadata apply (contracts' keys in the README).
+    // Calibrations recorded in the file's metadata apply (the keys of docs/formats.md).
     let (input, calibration) = jointlab_study::process::calibrated_input(&recording, roles)
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.recording.display()))?;
     let mut history = match &args.history {

@@ -12,7 +12,7 @@ use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// A Recording CSV (contracts.md section 2), optionally gzip-compressed.
+    /// A Recording CSV (docs/formats.md), optionally gzip-compressed.
     recording: PathBuf,
     /// One JSON object on standard output instead of a table.
     #[arg(long)]
@@ -30,7 +30,7 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
-/// The JSON of `contracts.md` section 4 (plus `loss_percent`, `sample_rate_hz`, `backwards`).
+/// The JSON of `docs/cli.md` (plus `loss_percent`, `sample_rate_hz`, `backwards`).
 fn to_json(sensors: &[(SensorId, StreamStats)], recording: &Recording) -> Value {
     let sensors: Vec<Value> = sensors
         .iter()

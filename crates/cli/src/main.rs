@@ -1,5 +1,5 @@
 //! `jointlab`: the native command line for researchers with many trials
-//! (`contracts.md` section 4). Each subcommand is a thin adapter from files
+//! (`docs/cli.md`). Each subcommand is a thin adapter from files
 //! to the pure crates; errors are one line on standard error, exit code 1.
 
 mod angles;

@@ -1,4 +1,4 @@
-//! The contract's angles (`contracts.md` section 3) from a relative
+//! The contract's angles (`docs/formats.md`) from a relative
 //! rotation: `R_rel = Ry(-flexion) * Rz(deviation) * Rx(axial)`, forearm
 //! frame to hand frame, expressed in the forearm frame; and the unwrapping
 //! that keeps flexion continuous (240 deg stays 240 deg).

@@ -1,7 +1,7 @@
 //! # jointlab-fusion
 //!
 //! Turns two sensors' raw readings into the wrist's flexion/extension and
-//! deviation angles, as `contracts.md` section 3 defines them. Pure: no I/O,
+//! deviation angles, as `docs/formats.md` defines them. Pure: no I/O,
 //! no clocks; `no_std` with `alloc` and `libm`.
 //!
 //! | module | owns |

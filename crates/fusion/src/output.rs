@@ -11,7 +11,7 @@ pub struct AngleSample {
     pub time_s: f64,
     /// Flexion (+) / extension (-), degrees, unwrapped (continuous in time).
     pub flexion_deg: f64,
-    /// Deviation about the dorsal axis, degrees (sign: see the README's angle convention).
+    /// Deviation about the dorsal axis, degrees (sign: see docs/formats.md).
     pub deviation_deg: f64,
 }
 

@@ -1,6 +1,6 @@
 //! The thesis method on the simulator's replicas: it lands near the thesis's
 //! own tables, and its known weak spots show up as the thesis describes them.
-//! Seed 1 is the README's reference draw of the two units.
+//! Seed 1 is docs/accuracy.md's draw of the two units.
 
 use jointlab_fusion::evaluate::{score, Scores, TruthSample};
 use jointlab_fusion::thesis::{self, ThesisParams};

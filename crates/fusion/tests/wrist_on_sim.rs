@@ -134,7 +134,7 @@ fn an_hour_long_session_does_not_drift_and_its_swings_do_not_bend_the_fit() {
 
 /// The streaming form with nothing known of the units (their first
 /// trial), where it holds. The steppers turning together are not here,
-/// since from a cold start the target is not met there (README): the
+/// since from a cold start the target is not met there (docs/accuracy.md): the
 /// offline form's self-calibration takes them to 0.35 deg, and the
 /// streaming form, which cannot fit from poses it has not seen yet, reads
 /// 0.90. The test below has them.

@@ -35,7 +35,7 @@ impl Malformed {
         Malformed::BadChecksum,
     ];
 
-    /// The snake_case key used in `jointlab inspect --json` (`contracts.md` section 4).
+    /// The snake_case key used in `jointlab inspect --json` (`docs/cli.md`).
     pub const fn key(self) -> &'static str {
         match self {
             Malformed::FieldCount => "field_count",

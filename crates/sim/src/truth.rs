@@ -1,4 +1,4 @@
-//! The contract's angles (`contracts.md` section 3) from the true relative
+//! The contract's angles (`docs/formats.md`) from the true relative
 //! rotation: `R_rel = Ry(-flexion) * Rz(deviation) * Rx(axial)`, the
 //! rotation from the forearm frame to the hand frame, expressed in the
 //! forearm frame.

@@ -35,7 +35,7 @@ fn case(name: &str, seed: u64) -> Case {
 
 #[test]
 fn repetitions_and_range_match_the_truth() {
-    // The rigs: the best method is within a few degrees there (README).
+    // The rigs: the best method is within a few degrees there (docs/analysis.md).
     for name in ["butterfly-slow", "pan-tilt-250ms"] {
         let c = case(name, 1);
         let series = Method::Best.run(&c.input);

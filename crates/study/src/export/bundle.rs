@@ -20,7 +20,7 @@ pub fn bundle(entries: &[Entry]) -> zip::result::ZipResult<Vec<u8>> {
     zip.start_file("README.txt", options)?;
     writeln!(
         zip,
-        "JointLab export\n\nrecordings/: raw Recording CSVs (contracts.md section 2), times relative to each trial's start\n\
+        "JointLab export\n\nrecordings/: raw Recording CSVs (the format of JointLab's docs/formats.md), times relative to each trial's start\n\
 processed/: angles per trial (time_s,flexion_deg,deviation_deg)\nsummary.csv: one row per trial\n\nAngle convention: {CONVENTION}"
     )?;
     for e in entries {

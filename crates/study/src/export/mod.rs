@@ -20,8 +20,8 @@ pub use crate::assemble::{Disclosure, Identity};
 
 use crate::model::Trial;
 
-/// The angle convention, as written into processed files (contracts.md section 3).
-pub const CONVENTION: &str = "contracts.md section 3: R_rel(forearm sensor -> hand sensor) = Ry(-flexion) * Rz(deviation) * Rx(axial); \
+/// The angle convention, as written into processed files (docs/formats.md).
+pub const CONVENTION: &str = "JointLab (docs/formats.md): R_rel(forearm sensor -> hand sensor) = Ry(-flexion) * Rz(deviation) * Rx(axial); \
 flexion positive towards the palm, extension negative, unwrapped in time; \
 deviation positive about the forearm sensor's dorsal z axis (radial on a right hand, ulnar on a left hand)";
 
