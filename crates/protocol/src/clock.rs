@@ -7,7 +7,10 @@
 //! fit takes the minimum of `host - sensor` in each window of sensor time
 //! (the lower envelope), then a least-squares line through those minima,
 //! refitted once without the windows that sit far above it (a window where
-//! every line was delayed). Offset and drift come out together, so an hour
+//! every line was delayed). Before that, a window further than a second
+//! from a robust line (the median slope and intercept) is left out: an
+//! arrival that early or that late is a corrupted host time (a value typed
+//! in, a clock reset), not a delay, and one such row must not move the fit. Offset and drift come out together, so an hour
 //! with 100 ppm of drift (0.36 s) stays aligned to the arrival-jitter floor.
 //!
 //! Without host times, [`ClockFit::first_sample`] takes the first sample as
@@ -19,6 +22,11 @@ use alloc::vec::Vec;
 const WINDOW_MS: f64 = 2_000.0;
 /// Window minima kept at most; past it, neighbours merge (memory stays bounded).
 const MAX_WINDOWS: usize = 4096;
+/// A window minimum further than this from the robust line is not an
+/// arrival, ms (and further than [`CORRUPT_SPREADS`] times the spread).
+const CORRUPT_MS: f64 = 1_000.0;
+/// The same bound in spreads of the minima about the robust line.
+const CORRUPT_SPREADS: f64 = 20.0;
 
 /// `host_ms = offset_ms + (1 + drift) * (sensor_ms - origin_ms)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -99,7 +107,12 @@ impl ClockFitter {
         let first = self.minima.first()?;
         let (mut intercept, mut slope) = (first.1, 0.0);
         if self.minima.len() >= 2 {
-            (intercept, slope) = least_squares(&self.minima, |_| true)?;
+            // Corrupted host times out: far from a line they cannot move.
+            let (a, b) = robust_line(&self.minima);
+            let off: Vec<f64> = self.minima.iter().map(|&(x, y)| y - (a + b * x)).collect();
+            let bound = CORRUPT_MS.max(CORRUPT_SPREADS * median_abs(&off));
+            let plausible = |i: usize| off[i].abs() <= bound;
+            (intercept, slope) = least_squares(&self.minima, plausible)?;
             // Drop windows far above the line (every line in them delayed), refit.
             let residuals: Vec<f64> = self
                 .minima
@@ -107,7 +120,7 @@ impl ClockFitter {
                 .map(|&(x, y)| y - (intercept + slope * x))
                 .collect();
             let spread = median_abs(&residuals).max(0.05);
-            let keep = |i: usize| residuals[i] <= 3.0 * spread;
+            let keep = |i: usize| plausible(i) && residuals[i] <= 3.0 * spread;
             if let Some(refit) = least_squares(&self.minima, keep) {
                 (intercept, slope) = refit;
             }
@@ -161,6 +174,28 @@ fn least_squares(points: &[(f64, f64)], keep: impl Fn(usize) -> bool) -> Option<
     Some((my - slope * mx, slope))
 }
 
+/// A line `y = a + b x` that a minority of wild points cannot move: the
+/// median slope between points half the list apart, then the median
+/// intercept under it. `points` are in increasing `x`.
+fn robust_line(points: &[(f64, f64)]) -> (f64, f64) {
+    let half = points.len() / 2;
+    let mut slopes: Vec<f64> = points
+        .iter()
+        .zip(&points[half..])
+        .filter(|(p, q)| q.0 > p.0)
+        .map(|(p, q)| (q.1 - p.1) / (q.0 - p.0))
+        .collect();
+    let slope = median(&mut slopes).unwrap_or(0.0);
+    let mut intercepts: Vec<f64> = points.iter().map(|&(x, y)| y - slope * x).collect();
+    (median(&mut intercepts).unwrap_or(0.0), slope)
+}
+
+/// The median (the upper one of an even count); `None` when empty.
+fn median(values: &mut [f64]) -> Option<f64> {
+    values.sort_by(f64::total_cmp);
+    values.get(values.len() / 2).copied()
+}
+
 fn median_abs(values: &[f64]) -> f64 {
     let mut v: Vec<f64> = values.iter().map(|r| r.abs()).collect();
     if v.is_empty() {
@@ -200,6 +235,31 @@ mod tests {
             let err = fit.to_host_ms(sensor) - truth;
             // The earliest arrivals are 0.5 ms late: that is the floor.
             assert!((0.0..1.5).contains(&err), "error {err} ms at {sensor}");
+        }
+    }
+
+    #[test]
+    fn a_few_corrupted_host_times_do_not_move_the_fit() {
+        let drift = 100e-6;
+        let clean: Vec<(f64, f64)> = (0..60_000u64)
+            .map(|k| {
+                let sensor = 5_000.0 + k as f64 * 10.0;
+                (
+                    sensor,
+                    181_751.0 + (1.0 + drift) * (sensor - 5_000.0) + delay(k),
+                )
+            })
+            .collect();
+        let expected = ClockFit::fit(clean.iter().copied()).unwrap();
+        // A host time typed as 0, one as -1e300, one a day late.
+        let mut corrupted = clean.clone();
+        corrupted[100].1 = 0.0;
+        corrupted[30_000].1 = -1e300;
+        corrupted[45_000].1 += 86_400_000.0;
+        let fit = ClockFit::fit(corrupted).unwrap();
+        for sensor in [5_000.0, 300_000.0, 604_990.0] {
+            let err = fit.to_host_ms(sensor) - expected.to_host_ms(sensor);
+            assert!(err.abs() < 0.01, "{err} ms off at {sensor}");
         }
     }
 

@@ -18,6 +18,10 @@ use crate::packet::Status;
 const MAX_PERIOD_MS: usize = 64;
 /// Assumed until the first intervals arrive: the thesis's 100 Hz.
 const DEFAULT_PERIOD_MS: i64 = 10;
+/// How far, ms, the host's time between two arrivals may be from the
+/// counter's step plus whole wraps for the wraps to count: the arrivals'
+/// delays (a stalled USB link) and the clock's drift over a long gap.
+const WRAP_FIT_MS: f64 = 2_000.0;
 
 /// What one sample's timestamp says about the stream.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -137,8 +141,13 @@ impl StreamTracker {
         };
         let mut delta = i64::from(timestamp_ms.wrapping_sub(last_raw));
         if let (Some(now), Some(before)) = (host_ms, self.last_host_ms) {
-            let wraps = libm::round((now - before - delta as f64) / 65536.0);
-            if (1.0..1e6).contains(&wraps) {
+            // Whole wraps only: the host's time between the two arrivals is
+            // the counter's step plus whole 65.536 s turns, to within the
+            // arrivals' jitter. Host time that does not fit (a value typed
+            // in, a clock reset) says nothing about wraps.
+            let turns = (now - before - delta as f64) / 65536.0;
+            let wraps = libm::round(turns);
+            if (1.0..1e6).contains(&wraps) && (turns - wraps).abs() * 65536.0 <= WRAP_FIT_MS {
                 delta += wraps as i64 * 65536;
             }
         }
@@ -325,6 +334,21 @@ mod tests {
         let tracked = t.push(4464, None, Some(71_000.0));
         assert_eq!(tracked.time_ms, 70_000);
         assert_eq!(tracked.event, SampleEvent::Gap { lost: 6999 });
+    }
+
+    #[test]
+    fn a_corrupted_host_time_adds_no_wrap() {
+        let mut t = StreamTracker::new();
+        for k in 0..1000i16 {
+            // Host times near 181.75 s, one of them typed as 0.
+            let host = if k == 500 {
+                0.0
+            } else {
+                181_751.0 + f64::from(k) * 10.0
+            };
+            t.push(k * 10, None, Some(host));
+        }
+        assert_eq!(t.stats().lost, 0, "no false gap");
     }
 
     #[test]
