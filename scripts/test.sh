@@ -1,9 +1,15 @@
 #!/usr/bin/env bash
 # Every test of the project; exits non-zero on the first failure.
 # Quick native unit tests first, the browser and slow suites after.
+#   scripts/test.sh           the full run (what CI runs)
+#   scripts/test.sh --quick   the quick tier for a change to a crate or two
+#                             (scripts/test-quick.sh; DEVELOPERS.md says when)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
+if [ "${1:-}" = --quick ]; then
+  exec scripts/test-quick.sh
+fi
 source scripts/env.sh
 
 step() { printf '\n\033[1m== %s\033[0m\n' "$*"; }
