@@ -62,6 +62,9 @@ pub fn import(
         ));
     }
     let recording = Recording::parse(bytes).map_err(|e| error(Some(e.line), e.message))?;
+    // A calibration processing could not read would fail every time the
+    // trial is opened or exported: refused now, with its key.
+    process::check_calibrations(&recording.metadata).map_err(|e| error(None, e))?;
     let malformed = recording.malformed.total();
     let data_rows = recording.rows.len() as u64 + malformed;
     if let Some(&(line, reason)) = recording.malformed_lines.first() {

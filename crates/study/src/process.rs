@@ -92,6 +92,19 @@ pub fn pair_calibration(metadata: &Metadata) -> Result<Calibration, String> {
     })
 }
 
+/// Every calibration a recording's metadata carries, checked as
+/// processing will read them: the pair's offsets and each
+/// `calibration_ID`. The error names the key.
+pub fn check_calibrations(metadata: &Metadata) -> Result<(), String> {
+    pair_calibration(metadata)?;
+    for (key, value) in &metadata.entries {
+        if key.starts_with("calibration_") {
+            parse_sensor(value).map_err(|e| format!("metadata {key}: {e}"))?;
+        }
+    }
+    Ok(())
+}
+
 /// The method's input with the sensors' own calibrations applied, and the
 /// pair's offsets to run it with.
 pub fn calibrated_input(

@@ -465,6 +465,33 @@ fn bare_thesis_files_import_and_bad_files_name_the_line() {
     assert!(err.to_string().starts_with("b.csv: no data rows"), "{err}");
     let err = import("c.csv", b"# acc_lsb_per_g=fast\n", 1, "x", 0.0).unwrap_err();
     assert!(err.to_string().starts_with("c.csv, line 1:"), "{err}");
+    // Calibrations are checked as processing will read them, by key.
+    let row = "1,11,1,2,3,4,5,6,7,8,9,10\n";
+    for (meta, key) in [
+        ("# calibration_11=1;2;3\n", "calibration_11"),
+        ("# zero_offset_deg=NaN\n", "zero_offset_deg"),
+        ("# table_offset_deg=1e308\n", "table_offset_deg"),
+    ] {
+        let err = import(
+            "e.csv",
+            format!("{meta}{HEADER}\n{row}").as_bytes(),
+            1,
+            "x",
+            0.0,
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains(key), "{err}");
+        assert!(err.to_string().starts_with("e.csv"), "{err}");
+    }
+    let good = "# zero_offset_deg=2.5\n# calibration_11=0.01;0;0;1;1;1;0.5;0;0\n";
+    assert!(import(
+        "f.csv",
+        format!("{good}{HEADER}\n{row}").as_bytes(),
+        1,
+        "x",
+        0.0
+    )
+    .is_ok());
     let err = import("d.bin", &[0xff, 0xfe, 0x00], 1, "x", 0.0).unwrap_err();
     assert!(err.to_string().contains("not a text file"), "{err}");
 }
