@@ -517,14 +517,7 @@ mod tests {
 
     #[test]
     fn a_simulated_stream_gives_sensors_roles_and_the_offline_angle() {
-        let scenario = Scenario::by_name("fixed-angle-60").unwrap();
-        let mut sim = Simulator::new(scenario, 1);
-        let mut session = LiveSession::new();
-        let mut last_host = 0.0;
-        sim.run_until(15.0, |line| {
-            session.feed(&line.bytes, line.host_ms);
-            last_host = line.host_ms;
-        });
+        let (mut session, sim, last_host) = fed_fixed_angle_60(LiveSession::new());
         let snap = session.snapshot(last_host + 10.0);
         assert_eq!(snap.sensors.len(), 2);
         assert_eq!(
@@ -558,32 +551,32 @@ mod tests {
         assert!(snap.sensors.iter().all(|s| s.state == LinkState::Offline));
     }
 
-    /// The latest flexion of fixed-angle-60's first 15 s through a session
-    /// holding `units`.
-    fn latest_flexion_with(units: Vec<UnitHistory>) -> (f64, LiveSnapshot) {
+    /// `session` fed fixed-angle-60's first 15 s (seed 1), with the
+    /// simulator and the last line's host time, ms.
+    fn fed_fixed_angle_60(mut session: LiveSession) -> (LiveSession, Simulator, f64) {
         let scenario = Scenario::by_name("fixed-angle-60").unwrap();
         let mut sim = Simulator::new(scenario, 1);
-        let mut session = LiveSession::new();
-        session.set_unit_history(units);
         let mut last_host = 0.0;
         sim.run_until(15.0, |line| {
             session.feed(&line.bytes, line.host_ms);
             last_host = line.host_ms;
         });
+        (session, sim, last_host)
+    }
+
+    /// The latest flexion of fixed-angle-60's first 15 s through a session
+    /// holding `units`.
+    fn latest_flexion_with(units: Vec<UnitHistory>) -> (f64, LiveSnapshot) {
+        let mut session = LiveSession::new();
+        session.set_unit_history(units);
+        let (mut session, _, last_host) = fed_fixed_angle_60(session);
         let snap = session.snapshot(last_host);
         (snap.latest.expect("angles flow").flexion_deg, snap)
     }
 
     #[test]
     fn a_silent_sensor_is_said_and_the_offsets_come_off_what_is_shown() {
-        let scenario = Scenario::by_name("fixed-angle-60").unwrap();
-        let mut sim = Simulator::new(scenario, 1);
-        let mut session = LiveSession::new();
-        let mut last_host = 0.0;
-        sim.run_until(15.0, |line| {
-            session.feed(&line.bytes, line.host_ms);
-            last_host = line.host_ms;
-        });
+        let (mut session, _, last_host) = fed_fixed_angle_60(LiveSession::new());
         let live = session.snapshot(last_host);
         assert_eq!(live.signal_lost(), None);
         let raw = live.latest.unwrap().flexion_deg;
