@@ -26,11 +26,11 @@ pub struct Args {
     /// Worker threads, 1 to 256 (default: every core).
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
     jobs: Option<u16>,
-    /// Time beyond this flexion is reported, deg.
-    #[arg(long, default_value_t = 30.0)]
+    /// Time beyond this flexion is reported, deg (0 to 180).
+    #[arg(long, default_value_t = 30.0, value_parser = parse_threshold, allow_hyphen_values = true)]
     flexion_threshold: f64,
-    /// Time beyond this extension is reported, deg.
-    #[arg(long, default_value_t = 30.0)]
+    /// Time beyond this extension is reported, deg (0 to 180).
+    #[arg(long, default_value_t = 30.0, value_parser = parse_threshold, allow_hyphen_values = true)]
     extension_threshold: f64,
     /// Correct each recording's sensors by what the folder's other
     /// recordings show of them (their units' history, matched by sensor id).
@@ -185,4 +185,12 @@ pub fn run(args: &Args) -> Result<()> {
         }
     );
     Ok(())
+}
+
+/// A threshold in degrees: a finite number from 0 to 180.
+fn parse_threshold(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && (0.0..=180.0).contains(&v) => Ok(v),
+        _ => Err(format!("{text:?} is not an angle from 0 to 180 degrees")),
+    }
 }

@@ -195,4 +195,13 @@ fn an_output_over_a_recording_is_refused_and_the_recording_kept() {
         String::from_utf8_lossy(&out.stderr).contains("1..=256")
             || String::from_utf8_lossy(&out.stderr).contains("256")
     );
+    for bad in ["NaN", "inf", "-5", "1e308"] {
+        let out = jointlab(&["summary", dir.to_str().unwrap(), "--flexion-threshold", bad]);
+        assert_eq!(out.status.code(), Some(2), "--flexion-threshold {bad}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("is not an angle from 0 to 180 degrees"),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
 }
