@@ -27,10 +27,21 @@ const MIME = {
   '.webmanifest': 'application/manifest+json',
 };
 
-/** Serves dist/ (or another build folder) on a free loopback port; resolves to { url, close }. */
-export async function serveDist(root = DIST) {
+/**
+ * Serves dist/ (or another build folder) on a free loopback port, under
+ * `prefix` (a site's sub-path, `/` by default: nothing is served outside
+ * it); resolves to { url, close, requests } (every path asked for).
+ */
+export async function serveDist(root = DIST, prefix = '/') {
+  const requests = [];
   const server = createServer(async (req, res) => {
-    const path = normalize(decodeURIComponent(new URL(req.url, 'http://x').pathname));
+    const asked = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+    requests.push(asked);
+    if (!asked.startsWith(prefix)) {
+      res.writeHead(404).end('not found');
+      return;
+    }
+    const path = normalize('/' + asked.slice(prefix.length));
     const file = join(root, path.endsWith('/') ? join(path, 'index.html') : path);
     if (!file.startsWith(root)) {
       res.writeHead(403).end();
@@ -46,7 +57,7 @@ export async function serveDist(root = DIST) {
   });
   await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
   const { port } = server.address();
-  return { url: `http://127.0.0.1:${port}/`, close: () => new Promise((r) => server.close(r)) };
+  return { url: `http://127.0.0.1:${port}${prefix}`, requests, close: () => new Promise((r) => server.close(r)) };
 }
 
 /** Launches headless Chromium with a fresh, throw-away profile. */
