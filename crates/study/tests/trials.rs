@@ -100,16 +100,21 @@ fn the_exported_recording_holds_exactly_the_lines_streamed() {
     assert!(err.to_string().contains("chunk 2"), "{err}");
 }
 
+/// A patient's name, birth date and trial start, as an identifying export carries them.
+fn named_identity() -> Identity {
+    Identity {
+        name: Some("Ada Example".into()),
+        birth_date: Some("2015-04-30".into()),
+        started_at: Some("2026-12-13T10:00:00Z".into()),
+    }
+}
+
 #[test]
 fn exports_are_de_identified_unless_asked() {
     let (lines, _) = simulated("fixed-angle-30", 8.0);
     let (mut trial, chunks, _) = record(&lines);
     trial.notes = "first line\nsecond line".into();
-    let identity = Identity {
-        name: Some("Ada Example".into()),
-        birth_date: Some("2015-04-30".into()),
-        started_at: Some("2026-12-13T10:00:00Z".into()),
-    };
+    let identity = named_identity();
     let plain = assemble::metadata(&trial, "CP-01", Disclosure::default(), &identity);
     let csv = assemble::recording_csv(&plain, &trial, &chunks).unwrap();
     for secret in ["Ada", "2015-04-30", "2026-12-13"] {
@@ -305,11 +310,7 @@ fn identity_does_not_survive_an_export_and_import_into_a_de_identified_export() 
     let (lines, _) = simulated("pan-tilt-250ms", 6.0);
     let (mut trial, chunks, _) = record(&lines);
     trial.notes = "seen with her mother Grace".into();
-    let identity = Identity {
-        name: Some("Ada Example".into()),
-        birth_date: Some("2015-04-30".into()),
-        started_at: Some("2026-12-13T10:00:00Z".into()),
-    };
+    let identity = named_identity();
     // Exported with identity, then a site's own key and a wall-clock origin
     // for host times added by another tool.
     let named = assemble::metadata(&trial, "CP-01", Disclosure { identifying: true }, &identity);
