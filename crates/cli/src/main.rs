@@ -8,11 +8,15 @@ mod calibrate;
 mod history;
 mod input;
 mod inspect;
+mod oom;
 mod simulate;
 mod summary;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
+
+#[global_allocator]
+static ALLOCATOR: oom::OneLineOnFailure = oom::OneLineOnFailure;
 
 /// Wrist-angle tools for JointLab recordings.
 #[derive(Parser)]

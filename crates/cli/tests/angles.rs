@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{jointlab, simulate, temp_dir};
+use common::{jointlab, jointlab_ok, simulate, temp_dir};
 
 /// The rows' numbers; an empty cell (a deviation not measured) is NaN.
 fn rows(csv: &str) -> Vec<Vec<f64>> {
@@ -273,5 +273,51 @@ fn timestamps_mostly_backwards_or_constant_are_refused() {
         assert!(stderr.contains("cannot be timed"), "{name}: {stderr}");
         assert!(stderr.lines().count() == 1, "{name}: one line: {stderr}");
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `jointlab` run by a shell that first limits its address space to `kib`.
+#[cfg(target_os = "linux")]
+fn jointlab_limited(kib: u32, args: &[&str]) -> std::process::Output {
+    std::process::Command::new("sh")
+        .arg("-c")
+        .arg(format!("ulimit -v {kib} && exec \"$0\" \"$@\""))
+        .arg(env!("CARGO_BIN_EXE_jointlab"))
+        .args(args)
+        .output()
+        .expect("sh runs")
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn out_of_memory_is_the_one_line_error() {
+    let dir = temp_dir("oom");
+    let small = simulate("pan-tilt-250ms", &dir);
+    jointlab_ok(&[
+        "simulate",
+        "--scenario",
+        "session-60min",
+        "--duration",
+        "600",
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    let large = dir.join("session-60min.rec.csv");
+    // 30 MiB of address space: enough for a 26 s trial, not for 10 minutes.
+    let limit = 30 * 1024;
+    let fits = jointlab_limited(limit, &["angles", small.to_str().unwrap()]);
+    assert!(
+        fits.status.success(),
+        "the limit leaves room to run: {}",
+        String::from_utf8_lossy(&fits.stderr)
+    );
+    let out = jointlab_limited(limit, &["angles", large.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.starts_with("jointlab: out of memory: ") && stderr.contains(" MiB more"),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
