@@ -1,6 +1,8 @@
 //! The app shell: header, navigation, and the current page.
 
-use crate::components::{nav, AboutPanel, NavBar, Page, RecordingBanner, UpdateBanner};
+use crate::components::{
+    nav, AboutPanel, BackupReminder, NavBar, Page, RecordingBanner, UpdateBanner,
+};
 use crate::live::controller::LiveController;
 use crate::pages::{
     calibrate::CalibratePage, live::LivePage, patients::PatientsPage, settings::SettingsPage,
@@ -30,6 +32,7 @@ pub fn App() -> impl IntoView {
         </header>
         <UpdateBanner />
         <RecordingBanner />
+        <BackupReminder set_page />
         <main class="app-main">
             {move || match page.get() {
                 Page::Patients => view! { <PatientsPage /> }.into_any(),

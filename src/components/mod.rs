@@ -2,6 +2,8 @@
 
 pub mod about;
 pub mod angle_plot;
+pub mod backup_panel;
+pub mod backup_reminder;
 pub mod deferred;
 pub mod live_readout;
 pub mod nav;
@@ -24,6 +26,8 @@ pub mod visit_report;
 
 pub use about::AboutPanel;
 pub use angle_plot::AnglePlot;
+pub use backup_panel::BackupPanel;
+pub use backup_reminder::BackupReminder;
 pub use live_readout::LiveReadout;
 pub use nav::{NavBar, Page};
 pub use patient_form::PatientForm;

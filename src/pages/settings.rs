@@ -1,5 +1,6 @@
 //! The Settings page: the serial baud rate (the thesis's dongle: 115200),
-//! the printed report's clinic and clinician, and the study's trial types.
+//! the printed report's clinic and clinician, the study's trial types,
+//! backup and restore, and deleting everything.
 
 use crate::components::TrialTypesEditor;
 use crate::live::controller::LiveController;
@@ -28,6 +29,7 @@ pub fn SettingsPage() -> impl IntoView {
             <p class="muted">"Kept on this device; applies the next time the receiver is connected (the project's own receiver: 500000)."</p>
             <ReportHeaderForm />
             <TrialTypesEditor />
+            <crate::components::BackupPanel />
             <DeleteEverything />
         </section>
     }

@@ -3,6 +3,7 @@
 //! a `jointlab-study` type, and every rule about what a record may hold
 //! lives there.
 
+mod backup;
 mod operations;
 mod quota;
 mod schema;

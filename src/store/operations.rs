@@ -41,12 +41,12 @@ impl From<indexed_db_futures::error::OpenDbError> for StoreError {
     }
 }
 
-type Result<T> = std::result::Result<T, StoreError>;
+pub(super) type Result<T> = std::result::Result<T, StoreError>;
 
 /// The refusal to delete or change a trial that is being recorded.
 /// A recording trial refused an operation; `kept` says what was spared
 /// ("nothing was deleted").
-fn being_recorded(trial_id: u32, kept: &str) -> StoreError {
+pub(super) fn being_recorded(trial_id: u32, kept: &str) -> StoreError {
     StoreError(format!(
         "trial {trial_id} is being recorded: stop the recording first ({kept})"
     ))
@@ -59,7 +59,7 @@ pub struct Store {
 }
 
 /// The key range of one trial's chunks (`[trial_id, seq]` keys).
-fn chunks_of(trial_id: u32) -> KeyRange<[u32; 2]> {
+pub(super) fn chunks_of(trial_id: u32) -> KeyRange<[u32; 2]> {
     KeyRange::Bound([trial_id, 0], false, [trial_id, u32::MAX], false)
 }
 
@@ -90,6 +90,10 @@ impl Store {
     pub async fn delete_database(name: &str) -> Result<()> {
         Database::delete_by_name(name)?.await?;
         Ok(())
+    }
+
+    pub(super) fn db(&self) -> &Database {
+        &self.db
     }
 
     /// Closes the connection (so another version can open).
@@ -407,7 +411,7 @@ impl Store {
 
     /// Stores a record of the store `name` under its own key (the store's
     /// key path), replacing the one with the same key.
-    async fn replace<T: serde::Serialize>(&self, name: &str, record: &T) -> Result<()> {
+    pub(super) async fn replace<T: serde::Serialize>(&self, name: &str, record: &T) -> Result<()> {
         let tx = self
             .db
             .transaction(name)

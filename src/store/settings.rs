@@ -42,3 +42,54 @@ pub fn set_report_header(header: &ReportHeader) {
     let _ = LocalStorage::set(CLINIC_KEY, header.clinic.trim());
     let _ = LocalStorage::set(CLINICIAN_KEY, header.clinician.trim());
 }
+
+const PREFIX: &str = "jointlab.";
+const REMIND_DAYS_KEY: &str = "jointlab.backup.remind_days";
+const LAST_BACKUP_KEY: &str = "jointlab.backup.last_epoch_ms";
+/// Days after a backup before the app reminds the user, unless they set another.
+pub const DEFAULT_REMIND_DAYS: u32 = 7;
+
+/// Days after the last backup before the reminder shows; 0: never.
+pub fn backup_remind_days() -> u32 {
+    LocalStorage::get(REMIND_DAYS_KEY).unwrap_or(DEFAULT_REMIND_DAYS)
+}
+
+pub fn set_backup_remind_days(days: u32) {
+    let _ = LocalStorage::set(REMIND_DAYS_KEY, days);
+}
+
+/// When this device last wrote a backup, ms since 1970.
+pub fn last_backup_epoch_ms() -> Option<f64> {
+    LocalStorage::get(LAST_BACKUP_KEY).ok()
+}
+
+pub fn set_last_backup_epoch_ms(epoch_ms: f64) {
+    let _ = LocalStorage::set(LAST_BACKUP_KEY, epoch_ms);
+}
+
+/// The app's settings on this device as a backup keeps them (the stored
+/// text of each), the time of the last backup left out: it belongs to the device.
+pub fn backed_up() -> Vec<jointlab_study::backup::Setting> {
+    let storage = LocalStorage::raw();
+    let mut out = Vec::new();
+    for i in 0..storage.length().unwrap_or(0) {
+        let Ok(Some(key)) = storage.key(i) else {
+            continue;
+        };
+        if !key.starts_with(PREFIX) || key == LAST_BACKUP_KEY {
+            continue;
+        }
+        if let Ok(Some(value)) = storage.get_item(&key) {
+            out.push(jointlab_study::backup::Setting { key, value });
+        }
+    }
+    out.sort_by(|a, b| a.key.cmp(&b.key));
+    out
+}
+
+/// Stores a setting from a backup (the app's own keys only).
+pub fn restore(setting: &jointlab_study::backup::Setting) {
+    if setting.key.starts_with(PREFIX) && setting.key != LAST_BACKUP_KEY {
+        let _ = LocalStorage::raw().set_item(&setting.key, &setting.value);
+    }
+}

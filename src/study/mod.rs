@@ -2,6 +2,8 @@
 //! recording in progress, and the files handed to the browser. The records
 //! and every rule about them are in `jointlab-study`; storage is `crate::store`.
 
+pub mod backup;
+pub mod crypto;
 pub mod download;
 pub mod exports;
 pub mod liveness;

@@ -16,11 +16,13 @@
 //! | [`trial_protocol`] | a trial type's instruction, countdown and automatic stop |
 //! | [`units`] | each sensor's unit history: what its finished trials showed of its errors |
 //! | [`import`] | validating a Recording CSV from disk into a trial and its chunks |
+//! | [`backup`] | the whole store in one file, and restoring or merging it |
 //! | [`export`] | the Recording, processed and summary CSVs, the XLSX workbook and the zip bundle |
 #![forbid(unsafe_code)]
 
 pub mod analysis;
 pub mod assemble;
+pub mod backup;
 pub mod export;
 pub mod import;
 pub mod markers;
