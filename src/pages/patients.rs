@@ -31,6 +31,9 @@ pub fn PatientsPage() -> impl IntoView {
             <h2>"Patients"</h2>
             <div class="toolbar">
                 <button type="button" data-testid="patient-new" on:click=move |_| set_adding.set(true)>"New patient"</button>
+                <label class="inline">"Import a collaborator's bundle (.zip) "
+                    <input type="file" accept=".zip,application/zip" multiple data-testid="bundle-import" on:change=move |e| study.import_files(None, crate::study::imports::take_files(&e)) />
+                </label>
                 <label class="inline">
                     <input type="checkbox" data-testid="show-identifying" prop:checked=show on:change=move |e| show.set(event_target_checked(&e)) />
                     " Show names and dates of birth"

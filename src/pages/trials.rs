@@ -5,7 +5,6 @@ use crate::components::{PatientSelect, TrialCompare, TrialList, TrialView, Visit
 use crate::study::StudyState;
 use jointlab_study::assemble::Disclosure;
 use leptos::prelude::*;
-use wasm_bindgen::JsCast;
 
 fn megabytes(bytes: f64) -> String {
     format!("{:.1} MB", bytes / 1_000_000.0)
@@ -20,20 +19,10 @@ pub fn TrialsPage() -> impl IntoView {
     leptos::task::spawn_local(async move { study.reload_trials().await });
     let patient = move || study.patient();
     let on_files = move |e: leptos::ev::Event| {
-        let input: web_sys::HtmlInputElement = e.target().unwrap().unchecked_into();
         let Some(patient_id) = study.selected.get_untracked() else {
             return;
         };
-        let files = input
-            .files()
-            .map(|list| {
-                (0..list.length())
-                    .filter_map(|k| list.item(k))
-                    .collect::<Vec<_>>()
-            })
-            .unwrap_or_default();
-        input.set_value("");
-        study.import_files(patient_id, files);
+        study.import_files(Some(patient_id), crate::study::imports::take_files(&e));
     };
     view! {
         <section class="panel" data-testid="page-trials">
@@ -55,7 +44,7 @@ pub fn TrialsPage() -> impl IntoView {
                     </button>
                     <label class="file-button">
                         "Import recordings "
-                        <input type="file" accept=".csv,.txt,text/csv,text/plain" multiple data-testid="import-file" on:change=on_files />
+                        <input type="file" accept=".csv,.txt,.gz,.zip,text/csv,text/plain" multiple data-testid="import-file" on:change=on_files />
                     </label>
                     {move || study.import_progress.get().map(|(name, fraction)| view! {
                         <span class="inline" role="status" data-testid="import-progress">

@@ -1,14 +1,14 @@
 //! The files a user takes away or brings in, built from the store by
 //! `jointlab-study` and handed to [`download::save`](super::download::save).
 
-use super::{download, epoch_ms, iso_time, StudyState};
+use super::{download, iso_time, StudyState};
 use crate::store::Store;
 use jointlab_fusion::Method;
 use jointlab_study::assemble::{self, Disclosure, Identity};
 use jointlab_study::export::{
     bundle, file_stem, processed, safe_name, summary, workbook, TrialRef,
 };
-use jointlab_study::{import, process, Patient, Trial};
+use jointlab_study::{process, Patient, Trial};
 use leptos::prelude::*;
 
 /// What an export needs about a trial's patient.
@@ -211,76 +211,4 @@ impl StudyState {
             state.report(result);
         });
     }
-
-    /// Imports files as trials of the patient. Each file is read in slices
-    /// (the tab may be recording: its reads and writes go on between them)
-    /// and validated whole first; a bad one is named with its line and
-    /// nothing of it is stored.
-    pub fn import_files(&self, patient_id: u32, files: Vec<web_sys::File>) {
-        let state = *self;
-        leptos::task::spawn_local(async move {
-            let Some(store) = state.store() else { return };
-            let default_type = "Imported".to_string();
-            let mut report = Vec::new();
-            for file in files {
-                let name = file.name();
-                let read = read_in_slices(&file, |fraction| {
-                    state.import_progress.set(Some((name.clone(), fraction)));
-                })
-                .await;
-                state.import_progress.set(None);
-                let imported = read.and_then(|f| f.finish(patient_id, &default_type, epoch_ms()));
-                match imported {
-                    Ok(imported) => {
-                        match store.import_trial(&imported.trial, &imported.chunks).await {
-                            Ok(id) => {
-                                report.push(format!(
-                                    "{name}: imported as trial {id} ({} samples)",
-                                    imported.trial.samples
-                                ));
-                                report.extend(imported.warnings);
-                            }
-                            Err(e) => report.push(format!("{name}: {e}")),
-                        }
-                    }
-                    Err(e) => report.push(format!("Not imported: {e}")),
-                }
-            }
-            state.message.set(Some(report.join("\n")));
-            state.reload_trials().await;
-        });
-    }
-}
-
-/// Bytes read from a file at a time.
-const SLICE_BYTES: f64 = 4.0 * 1024.0 * 1024.0;
-
-/// Reads `file` slice by slice into an import, telling `progress` the
-/// fraction read after each slice.
-async fn read_in_slices(
-    file: &web_sys::File,
-    mut progress: impl FnMut(f64),
-) -> Result<import::FileImport, import::ImportError> {
-    let name = file.name();
-    let size = file.size();
-    let mut import = import::FileImport::start(&name, size as u64)?;
-    let unreadable = || import::ImportError {
-        file: name.clone(),
-        line: None,
-        message: "the file could not be read".into(),
-    };
-    let mut at = 0.0;
-    while at < size {
-        let end = (at + SLICE_BYTES).min(size);
-        let slice = file
-            .slice_with_f64_and_f64(at, end)
-            .map_err(|_| unreadable())?;
-        let buffer = wasm_bindgen_futures::JsFuture::from(slice.array_buffer())
-            .await
-            .map_err(|_| unreadable())?;
-        import.feed(&js_sys::Uint8Array::new(&buffer).to_vec())?;
-        at = end;
-        progress(at / size);
-    }
-    Ok(import)
 }

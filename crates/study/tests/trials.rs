@@ -640,3 +640,120 @@ fn a_file_imported_in_pieces_is_the_file_imported_whole_and_size_is_capped() {
         .message
         .contains("not a text file"));
 }
+
+#[test]
+fn a_bundle_imports_back_with_its_patients_markers_and_gaps_and_bad_zips_are_named() {
+    use jointlab_study::import::{import_bundle, import_gzip};
+    use jointlab_study::{Marker, MarkerKind};
+    let (lines, _) = simulated("pan-tilt-250ms", 10.0);
+    let (mut trial, chunks, _) = record(&lines);
+    trial.side = Some(WristSide::Left);
+    trial.gaps = vec![Gap {
+        at_s: 2.5,
+        length_s: 0.75,
+    }];
+    trial.markers = vec![
+        Marker {
+            at_s: 1.25,
+            kind: MarkerKind::Tap,
+            text: String::new(),
+        },
+        Marker {
+            at_s: 4.0,
+            kind: MarkerKind::Event,
+            text: "cup, lifted".into(),
+        },
+    ];
+    let meta = assemble::metadata(
+        &trial,
+        "SITE-B-07",
+        Disclosure::default(),
+        &Identity::default(),
+    );
+    let csv = assemble::recording_csv(&meta, &trial, &chunks).unwrap();
+    let recording = Recording::parse(csv.as_bytes()).unwrap();
+    let series = process::angles(&trial, &recording, Method::Best).unwrap();
+    let refs = TrialRef {
+        trial: &trial,
+        patient_code: "SITE-B-07",
+        identity: &Identity::default(),
+    };
+    let angles = processed::processed_csv(refs, Method::Best, &series, Disclosure::default());
+    let zip = bundle::bundle(&[
+        bundle::Entry {
+            path: "recordings/SITE-B-07_trial-7.csv".into(),
+            bytes: csv.clone().into_bytes(),
+        },
+        bundle::Entry {
+            path: "processed/SITE-B-07_trial-7_angles.csv".into(),
+            bytes: angles.into_bytes(),
+        },
+    ])
+    .unwrap();
+    let trials = import_bundle("site-b.zip", &zip, 1.8e12).unwrap();
+    assert_eq!(trials.len(), 1);
+    let t = &trials[0].trial;
+    assert_eq!(trials[0].patient_code.as_deref(), Some("SITE-B-07"));
+    assert_eq!(
+        t.source,
+        "bundle site-b.zip: recordings/SITE-B-07_trial-7.csv"
+    );
+    assert_eq!(
+        (t.samples, t.side, &t.gaps),
+        (trial.samples, trial.side, &trial.gaps)
+    );
+    let mut expected = trial.markers.clone();
+    expected[1].text = "cup; lifted".into(); // the angles file's commas are semicolons
+    assert_eq!(t.markers, expected);
+    assert!(!t
+        .metadata
+        .iter()
+        .any(|(k, _)| k == "patient" || k == "gaps"));
+    let rom = |t: &Trial| {
+        t.rom
+            .as_ref()
+            .map(|r| (r.max_flexion_deg, r.max_extension_deg))
+    };
+    let original_rom = process::range_of_motion(&trial, &recording);
+    assert_eq!(
+        rom(t),
+        original_rom
+            .as_ref()
+            .map(|r| (r.max_flexion_deg, r.max_extension_deg))
+    );
+
+    // A .csv.gz is the .csv.
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    std::io::Write::write_all(&mut gz, csv.as_bytes()).unwrap();
+    let gz = gz.finish().unwrap();
+    let from_gz = import_gzip("t.csv.gz", &gz, 2, "Imported", 1.8e12).unwrap();
+    let plain = import("t.csv", csv.as_bytes(), 2, "Imported", 1.8e12).unwrap();
+    assert_eq!(from_gz.chunks, plain.chunks);
+    let cut = import_gzip("t.csv.gz", &gz[..gz.len() / 2], 2, "Imported", 1.8e12).unwrap_err();
+    assert!(cut.message.contains("damaged or cut short"), "{cut}");
+
+    // Bad zips: one sentence each.
+    let cut = import_bundle("cut.zip", &zip[..zip.len() - 30], 1.8e12).unwrap_err();
+    assert_eq!(
+        cut.to_string(),
+        "cut.zip: this is not a zip, or the zip is damaged or cut short: nothing was imported"
+    );
+    let other = bundle::bundle(&[bundle::Entry {
+        path: "photos/a.jpg".into(),
+        bytes: vec![1, 2, 3],
+    }])
+    .unwrap();
+    let e = import_bundle("photos.zip", &other, 1.8e12).unwrap_err();
+    assert!(e.message.contains("holds no recordings"), "{e}");
+    let anonymous = bundle::bundle(&[bundle::Entry {
+        path: "recordings/x.csv".into(),
+        bytes: csv.replace("# patient=SITE-B-07\n", "").into_bytes(),
+    }])
+    .unwrap();
+    let e = import_bundle("anon.zip", &anonymous, 1.8e12).unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("anon.zip: recordings/x.csv: it has no patient= line"),
+        "{e}"
+    );
+}

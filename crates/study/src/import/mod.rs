@@ -8,6 +8,9 @@ use jointlab_protocol::recording::{ChunkedReader, Recording, RecordingWriter, Ro
 use jointlab_protocol::summary::sensor_stats;
 use std::fmt;
 
+mod bundle;
+pub use bundle::{import_bundle, import_gzip};
+
 /// More malformed rows than this fraction of all data rows, and the file
 /// is not taken for a recording.
 pub const MAX_MALFORMED_FRACTION: f64 = 0.05;
@@ -39,6 +42,8 @@ pub struct Imported {
     pub chunks: Vec<Chunk>,
     /// Things worth telling that did not stop the import (a few malformed rows).
     pub warnings: Vec<String>,
+    /// The patient the file names (its `patient=` line), if it does.
+    pub patient_code: Option<String>,
 }
 
 /// The largest file the app imports, bytes: about five hours of two
@@ -207,6 +212,9 @@ fn validate(
     trial.forearm = meta.forearm().map(|id| id.to_string());
     trial.notes = meta.get("notes").unwrap_or_default().into();
     trial.side = side;
+    // What an export of this app wrote of the trial record itself.
+    trial.gaps = meta.get("gaps").map(parse_gaps).unwrap_or_default();
+    trial.was_interrupted = meta.get("interrupted") == Some("true");
     // The file's own metadata, less what the trial record holds itself.
     trial.metadata = meta
         .entries
@@ -214,7 +222,15 @@ fn validate(
         .filter(|(k, _)| {
             !matches!(
                 k.as_str(),
-                "hand" | "forearm" | "trial_type" | "notes" | "status" | process::SIDE_KEY
+                "hand"
+                    | "forearm"
+                    | "trial_type"
+                    | "notes"
+                    | "status"
+                    | "patient"
+                    | "gaps"
+                    | "interrupted"
+                    | process::SIDE_KEY
             )
         })
         .cloned()
@@ -247,11 +263,38 @@ fn validate(
         .collect();
     trial.chunks = chunks.len() as u32;
     trial.rom = process::range_of_motion(&trial, &recording);
+    let patient_code = meta
+        .get("patient")
+        .map(|c| c.trim().to_string())
+        .filter(|c| !c.is_empty());
     Ok(Imported {
         trial,
         chunks,
         warnings,
+        patient_code,
     })
+}
+
+/// The gaps of an export's `gaps=` line (`AT_s+LENGTH_s` joined by `;`);
+/// an entry that is not two finite, non-negative numbers is left out.
+fn parse_gaps(value: &str) -> Vec<crate::Gap> {
+    value
+        .split(';')
+        .filter_map(|entry| {
+            let (at, length) = entry.trim().split_once('+')?;
+            let number = |t: &str| {
+                t.trim()
+                    .trim_end_matches('s')
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite() && *v >= 0.0)
+            };
+            Some(crate::Gap {
+                at_s: number(at)?,
+                length_s: number(length)?,
+            })
+        })
+        .collect()
 }
 
 /// `host_ms` from `origin_ms`, to the microsecond (a browser's clock
