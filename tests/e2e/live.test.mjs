@@ -6,7 +6,7 @@ import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { gunzipSync } from 'node:zlib';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { useServedApp, screenshot, jointlab, replayOf, asV2, pageWithFakeSerial } from './support.mjs';
+import { useServedApp, screenshot, jointlab, replayOf, asV2, pageWithFakeSerial, createPatient, chooseRecordPatient, openTrials, download } from './support.mjs';
 
 const app = useServedApp();
 const work = mkdtempSync(join(tmpdir(), 'jointlab-live-'));
@@ -159,6 +159,46 @@ test("a sensor's low battery and its IMU fault are said in words on its card, an
   await page.waitForFunction(() => !/not answering/.test(document.querySelector('[data-testid="sensor-warnings-11"]').textContent), null, { timeout: 6000 });
   assert.match(await hand.textContent(), /Battery low \(15 %\)/);
   assert.equal(await page.getByTestId('malformed-count').textContent(), 'Malformed lines skipped: 1', 'the v2 lines are read (the garbage at connect aside)');
+  await page.close();
+});
+
+test('a trial recorded from v2 lines keeps their status columns, and its IMU-error samples are left out and said in words', async () => {
+  jointlab('simulate', '--scenario', 'fixed-angle-30', '--seed', '9', '-o', join(work, 'v2-trial'));
+  const lines = asV2(replayOf(join(work, 'v2-trial', 'fixed-angle-30.rec.csv')), (sensor, ms) => ({
+    battery: sensor === '11' ? 42 : 255,
+    flags: sensor === '11' && ms >= 5000 && ms < 5500 ? 1 : 0,
+  }));
+  const page = await pageWithFakeSerial(app.context, lines);
+  await page.goto(app.server.url);
+  await createPatient(page, 'V2-TRIAL');
+  await chooseRecordPatient(page, 'V2-TRIAL');
+  await page.getByTestId('connect').click();
+  await page.waitForSelector('[data-testid="sensor-status-12"][data-state="online"]', { timeout: 5000 });
+  await page.getByTestId('record').click();
+  // Past the fault (the replay's 5.0 to 5.5 s) and a little more.
+  await page.waitForFunction(() => Number(document.querySelector('[data-testid="record-samples"]').dataset.samples) > 1500, null, { timeout: 20000 });
+  await page.getByTestId('stop').click();
+  await page.getByTestId('record-message').filter({ hasText: 'saved' }).waitFor({ timeout: 10000 });
+  await openTrials(page, 'V2-TRIAL');
+  const row = page.locator('[data-testid^="trial-"][data-status="complete"]').first();
+  const { text } = await download(page, row.getByTestId('export-csv'));
+  const lines2 = text.split('\n');
+  assert.ok(lines2.includes('host_ms,sensor,timestamp,ax,ay,az,gx,gy,gz,mx,my,mz,seq,battery_pct,flags'), 'the long header');
+  const hand = lines2.filter((l) => /^[\d.]+,11,/.test(l)).map((l) => l.split(','));
+  const forearm = lines2.filter((l) => /^[\d.]+,12,/.test(l)).map((l) => l.split(','));
+  assert.ok(hand.length > 500 && hand.every((f) => f.length === 15 && f[13] === '42'), 'the hand: battery 42 %');
+  assert.ok(forearm.every((f) => f.length === 15 && f[13] === ''), 'the forearm: battery unknown');
+  const flagged = hand.filter((f) => f[14] === '1').length;
+  assert.ok(flagged >= 45 && flagged <= 55, `the flagged packets kept: ${flagged}`);
+  // The same file through the command line: the flagged samples are not angles.
+  const path = join(work, 'v2-trial', 'exported.csv');
+  writeFileSync(path, text);
+  const angleRows = jointlab('angles', path).trim().split('\n').length - 1;
+  assert.equal(angleRows, hand.length - flagged);
+  await row.getByTestId('trial-open').click();
+  const flags = page.getByTestId('quality-flags');
+  await flags.filter({ hasText: 'motion sensor failing' }).waitFor({ timeout: 20000 });
+  assert.match(await flags.textContent(), new RegExp(`the hand sensor reported its motion sensor failing from 0:0\\d to 0:0\\d \\(${flagged} samples, values frozen\\): those samples were left out of the angles`));
   await page.close();
 });
 

@@ -110,6 +110,10 @@ pub struct SensorSeries {
     pub accel_g: Vec<[f64; 3]>,
     /// Angular rate, deg/s.
     pub gyro_dps: Vec<[f64; 3]>,
+    /// The own times (unwrapped, ms) of the packets the sensor's firmware
+    /// flagged as an IMU error ([`jointlab_protocol::Status::IMU_ERROR`]):
+    /// left out of the series, since their values repeat the last good read.
+    pub imu_error_ms: Vec<i64>,
 }
 
 /// One sample as a streaming method takes it, in units.
@@ -155,7 +159,9 @@ pub struct TwoSensorInput {
 }
 
 impl TwoSensorInput {
-    /// Extracts, converts and aligns the two sensors of a recording.
+    /// Extracts, converts and aligns the two sensors of a recording. A
+    /// packet its sensor flagged as an IMU error is left out (its time kept
+    /// in [`SensorSeries::imu_error_ms`]): its values are not a measurement.
     pub fn from_recording(recording: &Recording, roles: Roles) -> TwoSensorInput {
         let scale = recording.metadata.scale();
         let all_host = recording.rows.iter().all(|r| r.host_ms.is_some());
@@ -172,12 +178,20 @@ impl TwoSensorInput {
                     row.packet.status.as_ref(),
                     row.host_ms,
                 );
-                s.timestamp_ms.push(tracked.time_ms);
-                s.accel_g.push(scale.accel_g(row.packet.accel));
-                s.gyro_dps.push(scale.gyro_dps(row.packet.gyro));
                 if let Some(host) = row.host_ms {
                     pairs.push((tracked.time_ms as f64, host));
                 }
+                let imu_error = row
+                    .packet
+                    .status
+                    .is_some_and(|st| st.flags & jointlab_protocol::Status::IMU_ERROR != 0);
+                if imu_error {
+                    s.imu_error_ms.push(tracked.time_ms);
+                    continue;
+                }
+                s.timestamp_ms.push(tracked.time_ms);
+                s.accel_g.push(scale.accel_g(row.packet.accel));
+                s.gyro_dps.push(scale.gyro_dps(row.packet.gyro));
             }
             let fit = match (all_host, ClockFit::fit(pairs)) {
                 (true, Some(fit)) => fit,

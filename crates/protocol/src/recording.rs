@@ -27,7 +27,16 @@ use core::fmt;
 
 /// The header line of the header form.
 pub const HEADER: &str = "host_ms,sensor,timestamp,ax,ay,az,gx,gy,gz,mx,my,mz";
+/// The header of a recording that keeps what v2 lines say of the sensor:
+/// [`HEADER`] and three more columns, `seq` (the packet counter, 0 to
+/// 65535), `battery_pct` (0 to 100, empty when the sensor cannot tell) and
+/// `flags` (the status bits in decimal, [`crate::Status`]). A row of a v1
+/// line has the first 12 columns only.
+pub const HEADER_WITH_STATUS: &str =
+    "host_ms,sensor,timestamp,ax,ay,az,gx,gy,gz,mx,my,mz,seq,battery_pct,flags";
 const COLUMNS: usize = V1_FIELDS + 1;
+/// Columns of a row with the status columns.
+const STATUS_COLUMNS: usize = COLUMNS + 3;
 
 /// The `# key=value` lines, in file order, with the keys JointLab understands
 /// parsed out. Unknown keys are kept (and written back) untouched.
@@ -181,7 +190,10 @@ impl std::error::Error for RecordingError {}
 enum Form {
     /// Still in the metadata lines.
     Undecided,
-    Header,
+    /// After [`HEADER`], or [`HEADER_WITH_STATUS`] (`true`).
+    Header {
+        status: bool,
+    },
     Bare,
 }
 
@@ -218,7 +230,7 @@ impl RecordingParser {
 
     /// `true` once a header line was read (host times are a column).
     pub fn has_header(&self) -> bool {
-        self.form == Form::Header
+        matches!(self.form, Form::Header { .. })
     }
 
     /// 1-based number of the last line parsed.
@@ -252,13 +264,17 @@ impl RecordingParser {
             if line.starts_with(b"host_ms") {
                 let header = core::str::from_utf8(line).unwrap_or("");
                 let columns: Vec<&str> = header.split(',').map(str::trim).collect();
-                if columns.join(",") != HEADER {
-                    return Err(self.error(alloc::format!(
-                        "the header must be `{HEADER}`, found `{}`",
-                        shortened(&header.escape_default().to_string())
-                    )));
-                }
-                self.form = Form::Header;
+                let status = match columns.join(",") {
+                    h if h == HEADER => false,
+                    h if h == HEADER_WITH_STATUS => true,
+                    _ => {
+                        return Err(self.error(alloc::format!(
+                            "the header must be `{HEADER}` (or `{HEADER_WITH_STATUS}`), found `{}`",
+                            shortened(&header.escape_default().to_string())
+                        )))
+                    }
+                };
+                self.form = Form::Header { status };
                 return Ok(Item::Header);
             }
             self.form = Form::Bare;
@@ -279,19 +295,30 @@ impl RecordingParser {
                 });
             }
         }
-        let mut fields = [&[][..]; COLUMNS];
+        let mut fields = [&[][..]; STATUS_COLUMNS];
         let mut storage = [0u8; crate::decoder::MAX_LINE_BYTES];
         let count = match split_csv(&mut self.csv, line, &mut storage, &mut fields) {
             Some(count) => count,
             None => return Ok(Item::Malformed(Malformed::TooLong)),
         };
         let row = match self.form {
-            Form::Header => {
-                if count != COLUMNS {
-                    return Ok(Item::Malformed(Malformed::FieldCount));
-                }
-                match (parse_host_ms(fields[0]), parse_v1_fields(&fields[1..])) {
-                    (Ok(host_ms), Ok(packet)) => Row { host_ms, packet },
+            Form::Header { status } => {
+                let status = match count {
+                    COLUMNS => None,
+                    STATUS_COLUMNS if status => match parse_status(&fields[COLUMNS..]) {
+                        Ok(s) => Some(s),
+                        Err(reason) => return Ok(Item::Malformed(reason)),
+                    },
+                    _ => return Ok(Item::Malformed(Malformed::FieldCount)),
+                };
+                match (
+                    parse_host_ms(fields[0]),
+                    parse_v1_fields(&fields[1..COLUMNS]),
+                ) {
+                    (Ok(host_ms), Ok(packet)) => Row {
+                        host_ms,
+                        packet: Packet { status, ..packet },
+                    },
                     (Err(reason), _) | (_, Err(reason)) => return Ok(Item::Malformed(reason)),
                 }
             }
@@ -348,6 +375,31 @@ impl RecordingParser {
     }
 }
 
+/// The status columns: `seq`, `battery_pct` (empty: unknown), `flags`.
+fn parse_status(fields: &[&[u8]]) -> Result<crate::Status, Malformed> {
+    fn number<T: core::str::FromStr>(field: &[u8]) -> Result<T, Malformed> {
+        core::str::from_utf8(field)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .ok_or(Malformed::NotANumber)
+    }
+    let battery_percent = match fields[1] {
+        [] => None,
+        field => Some(number::<u8>(field).and_then(|b| {
+            if b <= 100 {
+                Ok(b)
+            } else {
+                Err(Malformed::OutOfRange)
+            }
+        })?),
+    };
+    Ok(crate::Status {
+        sequence: number(fields[0])?,
+        battery_percent,
+        flags: number(fields[2])?,
+    })
+}
+
 fn parse_host_ms(field: &[u8]) -> Result<Option<f64>, Malformed> {
     if field.is_empty() {
         return Ok(None);
@@ -368,7 +420,7 @@ fn split_csv<'a>(
     storage: &'a mut [u8],
     fields: &mut [&'a [u8]],
 ) -> Option<usize> {
-    let mut ends = [0usize; COLUMNS + 1];
+    let mut ends = [0usize; STATUS_COLUMNS + 1];
     let (mut input, mut written, mut count) = (line, 0, 0);
     loop {
         // Field ends are cumulative over the calls for one record.
@@ -385,7 +437,7 @@ fn split_csv<'a>(
             }
             csv_core::ReadRecordResult::OutputEndsFull => {
                 reader.reset();
-                return Some(COLUMNS + 1);
+                return Some(fields.len() + 1);
             }
             csv_core::ReadRecordResult::Record | csv_core::ReadRecordResult::End => break,
         }
@@ -403,22 +455,51 @@ fn split_csv<'a>(
 /// back the same metadata and rows, and writing those again the same bytes.
 pub struct RecordingWriter<W: fmt::Write> {
     out: W,
+    /// Whether rows carry the status columns ([`HEADER_WITH_STATUS`]).
+    status_columns: bool,
 }
 
 impl<W: fmt::Write> RecordingWriter<W> {
-    /// Writes the metadata lines and the header.
-    pub fn new(mut out: W, metadata: &Metadata) -> Result<Self, fmt::Error> {
+    /// Writes the metadata lines and [`HEADER`]: rows keep the v1
+    /// columns only (a packet's [`Status`](crate::Status) is not written).
+    pub fn new(out: W, metadata: &Metadata) -> Result<Self, fmt::Error> {
+        Self::with_header(out, metadata, false)
+    }
+
+    /// Writes the metadata lines and the header, [`HEADER_WITH_STATUS`]
+    /// when `status_columns` (a row then keeps what its v2 line said).
+    pub fn with_header(
+        mut out: W,
+        metadata: &Metadata,
+        status_columns: bool,
+    ) -> Result<Self, fmt::Error> {
         for (key, value) in &metadata.entries {
             writeln!(out, "# {key}={value}")?;
         }
-        writeln!(out, "{HEADER}")?;
-        Ok(Self { out })
+        writeln!(
+            out,
+            "{}",
+            if status_columns {
+                HEADER_WITH_STATUS
+            } else {
+                HEADER
+            }
+        )?;
+        Ok(Self {
+            out,
+            status_columns,
+        })
     }
 
     /// Writes rows only, to append to a recording already begun (the app
-    /// stores a trial as chunks of rows; metadata and header come at export).
+    /// stores a trial as chunks of rows; metadata and header come at
+    /// export, [`HEADER_WITH_STATUS`] when a row has the status columns:
+    /// see [`has_status_columns`]).
     pub fn rows_only(out: W) -> Self {
-        Self { out }
+        Self {
+            out,
+            status_columns: true,
+        }
     }
 
     pub fn write_row(&mut self, row: &Row) -> fmt::Result {
@@ -434,12 +515,27 @@ impl<W: fmt::Write> RecordingWriter<W> {
         }
         self.out.write_char(',')?;
         format_v1(&row.packet, &mut self.out)?;
+        if let Some(status) = row.packet.status.filter(|_| self.status_columns) {
+            write!(self.out, ",{},", status.sequence)?;
+            if let Some(battery) = status.battery_percent {
+                write!(self.out, "{battery}")?;
+            }
+            write!(self.out, ",{}", status.flags)?;
+        }
         self.out.write_char('\n')
     }
 
     pub fn into_inner(self) -> W {
         self.out
     }
+}
+
+/// Whether rows written by [`RecordingWriter::rows_only`] include one with
+/// the status columns (its recording then needs [`HEADER_WITH_STATUS`]).
+pub fn has_status_columns(rows_text: &str) -> bool {
+    rows_text
+        .lines()
+        .any(|l| l.bytes().filter(|&b| b == b',').count() == STATUS_COLUMNS - 1)
 }
 
 /// A whole recording in memory.
@@ -470,9 +566,11 @@ impl Recording {
         Ok(builder.finish())
     }
 
-    /// The recording as CSV text in the header form.
+    /// The recording as CSV text in the header form, with the status
+    /// columns when a row has a status.
     pub fn to_csv(&self) -> String {
-        let mut writer = RecordingWriter::new(String::new(), &self.metadata)
+        let status = self.rows.iter().any(|r| r.packet.status.is_some());
+        let mut writer = RecordingWriter::with_header(String::new(), &self.metadata, status)
             .expect("writing to a String cannot fail");
         for row in &self.rows {
             writer
@@ -963,5 +1061,64 @@ mod tests {
             );
             assert_eq!(err, Recording::parse(text.as_bytes()).unwrap_err());
         }
+    }
+
+    #[test]
+    fn the_status_columns_keep_what_v2_lines_said_and_v1_rows_stay_valid() {
+        use crate::Status;
+        let text = format!(
+            "# hand=11\n{HEADER_WITH_STATUS}\n\
+             10,11,1,2,3,4,5,6,7,8,9,10,65535,87,1\n\
+             20,12,2,2,3,4,5,6,7,8,9,10\n\
+             30,11,3,2,3,4,5,6,7,8,9,10,0,,6\n\
+             40,11,4,2,3,4,5,6,7,8,9,10,7,101,0\n\
+             50,11,5,2,3,4,5,6,7,8,9,10,x,1,0\n\
+             60,11,6,2,3,4,5,6,7,8,9,10,1,1\n"
+        );
+        let r = Recording::parse(text.as_bytes()).unwrap();
+        let status: Vec<Option<Status>> = r.rows.iter().map(|r| r.packet.status).collect();
+        assert_eq!(
+            status,
+            [
+                Some(Status {
+                    sequence: 65535,
+                    battery_percent: Some(87),
+                    flags: Status::IMU_ERROR
+                }),
+                None,
+                Some(Status {
+                    sequence: 0,
+                    battery_percent: None,
+                    flags: Status::GYRO_SATURATED | Status::ACCEL_SATURATED
+                }),
+            ]
+        );
+        assert_eq!(
+            r.malformed.get(Malformed::OutOfRange),
+            1,
+            "a battery over 100 %"
+        );
+        assert_eq!(r.malformed.get(Malformed::NotANumber), 1);
+        assert_eq!(r.malformed.get(Malformed::FieldCount), 1);
+        // Written back: the same bytes for what was read.
+        let again = Recording::parse(r.to_csv().as_bytes()).unwrap();
+        assert_eq!(again.rows, r.rows);
+        assert!(r.to_csv().contains(HEADER_WITH_STATUS));
+        let mut rows = RecordingWriter::rows_only(String::new());
+        r.rows.iter().for_each(|row| rows.write_row(row).unwrap());
+        assert!(has_status_columns(&rows.into_inner()));
+        // Under the v1 header, the status columns are a wrong field count,
+        // and a writer of that header leaves a status out.
+        let v1 = format!("{HEADER}\n10,11,1,2,3,4,5,6,7,8,9,10,65535,87,1\n");
+        assert_eq!(
+            Recording::parse(v1.as_bytes())
+                .unwrap()
+                .malformed
+                .get(Malformed::FieldCount),
+            1
+        );
+        let mut w = RecordingWriter::new(String::new(), &Metadata::default()).unwrap();
+        w.write_row(&r.rows[0]).unwrap();
+        assert!(!has_status_columns(&w.into_inner()));
     }
 }

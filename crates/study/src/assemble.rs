@@ -3,7 +3,9 @@
 //! rows exactly as they were stored.
 
 use crate::model::{one_line, Chunk, Gap, Trial};
-use jointlab_protocol::recording::{Metadata, Recording, RecordingError, HEADER};
+use jointlab_protocol::recording::{
+    has_status_columns, Metadata, Recording, RecordingError, HEADER, HEADER_WITH_STATUS,
+};
 use std::fmt::Write;
 
 /// What the export says about who and when.
@@ -163,7 +165,9 @@ pub fn recording_csv(
     for (key, value) in &metadata.entries {
         let _ = writeln!(out, "# {key}={value}");
     }
-    out.push_str(HEADER);
+    // The sensors' own status columns when any row kept them (v2 lines).
+    let status = sorted.iter().any(|c| has_status_columns(&c.text));
+    out.push_str(if status { HEADER_WITH_STATUS } else { HEADER });
     out.push('\n');
     for c in sorted {
         out.push_str(&c.text);

@@ -195,3 +195,63 @@ fn each_sensors_gap_is_timed_on_the_trials_clock() {
         assert!(gap.contains(role) && gap.contains("at 0:20"), "{gap}");
     }
 }
+
+#[test]
+fn samples_flagged_as_imu_errors_are_left_out_and_said_in_words() {
+    use jointlab_protocol::Status;
+    let out = Simulator::new(Scenario::by_name("pan-tilt-250ms").unwrap(), 1).run_to_end();
+    let mut recording = out.recording;
+    let roles = Roles::resolve(&recording, None, None).unwrap();
+    // Every row as a v2 line would carry it; 40 hand packets from about
+    // 0:10 flagged, their values frozen at nonsense.
+    let mut hand_rows = 0;
+    let mut flagged = 0;
+    for (k, row) in recording.rows.iter_mut().enumerate() {
+        let is_hand = row.packet.id == roles.hand;
+        hand_rows += usize::from(is_hand);
+        let error = is_hand && (1000..1040).contains(&hand_rows);
+        flagged += usize::from(error);
+        row.packet.status = Some(Status {
+            sequence: k as u16,
+            battery_percent: Some(80),
+            flags: if error { Status::IMU_ERROR } else { 0 },
+        });
+        if error {
+            row.packet.gyro = [32_000; 3];
+            row.packet.accel = [-32_000; 3];
+        }
+    }
+    let input = TwoSensorInput::from_recording(&recording, roles);
+    assert_eq!(input.hand.len() + flagged, hand_rows);
+    assert_eq!(input.hand.imu_error_ms.len(), 40);
+    assert!(
+        input.hand.gyro_dps.iter().all(|g| g[0] < 1000.0),
+        "no frozen value kept"
+    );
+    // The same as the recording without those rows.
+    let mut without = recording.clone();
+    without.rows.retain(|r| {
+        r.packet
+            .status
+            .is_none_or(|s| s.flags & Status::IMU_ERROR == 0)
+    });
+    let series = Method::Best.run(&input);
+    assert_eq!(
+        series,
+        Method::Best.run(&TwoSensorInput::from_recording(&without, roles))
+    );
+    let flags = jointlab_study::analysis::quality::flags(None, &input, &series);
+    let said: Vec<&str> = flags
+        .iter()
+        .filter(|f| f.kind == FlagKind::ImuError)
+        .map(|f| f.text.as_str())
+        .collect();
+    assert_eq!(said.len(), 1, "{said:?}");
+    assert!(
+        said[0].starts_with("the hand sensor reported its motion sensor failing from 0:")
+            && said[0]
+                .contains("(40 samples, values frozen): those samples were left out of the angles"),
+        "{}",
+        said[0]
+    );
+}

@@ -24,6 +24,8 @@ pub enum FlagKind {
     Slip,
     Short,
     Interrupted,
+    /// Packets the sensor's firmware flagged as an IMU error, left out.
+    ImuError,
     /// What the method could not tell from the recording.
     Caveat(Caveat),
 }
@@ -37,6 +39,7 @@ impl FlagKind {
             FlagKind::Slip => "slip",
             FlagKind::Short => "short",
             FlagKind::Interrupted => "interrupted",
+            FlagKind::ImuError => "imu-error",
             FlagKind::Caveat(Caveat::MountingNotIdentified) => "mounting",
             FlagKind::Caveat(Caveat::DeviationNotMeasured) => "hinge",
             FlagKind::Caveat(Caveat::SignUnknown) => "sign",
@@ -133,6 +136,31 @@ pub fn flags(trial: Option<&Trial>, input: &TwoSensorInput, series: &AngleSeries
                 ));
             }
         }
+        for (first, last, count) in imu_error_episodes(&s.imu_error_ms) {
+            // On the hand's clock from its first kept sample; the forearm's
+            // through its first sample's place on the common time base.
+            let place = |own_ms: i64| match (s.timestamp_ms.first(), s.aligned_ms.first()) {
+                (Some(&own0), Some(&aligned0)) => {
+                    let aligned = aligned0 + (own_ms - own0) as f64;
+                    if std::ptr::eq(s, &input.hand) {
+                        (own_ms - first_ms) as f64 / 1000.0
+                    } else {
+                        hand_first_aligned.map_or(0.0, |h| (aligned - h) / 1000.0)
+                    }
+                }
+                _ => 0.0,
+            };
+            let (at_s, until_s) = (place(first), place(last));
+            out.push(flag(
+                FlagKind::ImuError,
+                Some(at_s),
+                format!(
+                    "the {role} sensor reported its motion sensor failing from {} to {} ({count} samples, values frozen): those samples were left out of the angles",
+                    clock(at_s),
+                    clock(until_s)
+                ),
+            ));
+        }
         let limit = SATURATION_COUNTS / input.scale.gyro_lsb_per_dps;
         for episode in saturation_episodes(s, limit) {
             let at_s = trial_s(s, episode.first);
@@ -159,6 +187,22 @@ pub fn flags(trial: Option<&Trial>, input: &TwoSensorInput, series: &AngleSeries
         }
     }
     out.sort_by(|a, b| a.at_s.unwrap_or(-1.0).total_cmp(&b.at_s.unwrap_or(-1.0)));
+    out
+}
+
+/// IMU-error times (ms) within a second of each other make one episode:
+/// (first, last, count).
+fn imu_error_episodes(times_ms: &[i64]) -> Vec<(i64, i64, usize)> {
+    let mut out: Vec<(i64, i64, usize)> = Vec::new();
+    for &t in times_ms {
+        match out.last_mut() {
+            Some((_, last, count)) if t - *last <= 1000 => {
+                *last = t;
+                *count += 1;
+            }
+            _ => out.push((t, t, 1)),
+        }
+    }
     out
 }
 
