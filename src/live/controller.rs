@@ -27,12 +27,10 @@ pub enum Source {
 }
 
 struct Connection {
-    port: SerialPort,
     /// The port's reader, so a disconnect can end a read the port never answers.
     reader: web_sys::ReadableStreamDefaultReader,
+    /// Asks the read loop to end, release the lock and close the port.
     stop: Rc<Cell<bool>>,
-    /// Set by the read loop once it has released the reader's lock.
-    released: Rc<Cell<bool>>,
 }
 
 /// A cheap, copyable handle (all fields are arena handles).
@@ -262,36 +260,24 @@ impl LiveController {
         let controller = *self;
         leptos::task::spawn_local(async move {
             match serial::request_port(show_all).await {
-                Ok(port) => controller.open_and_read(port).await,
+                Ok(port) => {
+                    let baud = controller.baud.get_untracked();
+                    controller.open_and_read(port, baud).await
+                }
                 Err(e) => controller.message.set(Some(e.message())),
             }
         });
     }
 
     /// Closes the serial connection cleanly: the reader cancelled (a read
-    /// waiting on a silent port ends with it), its lock released by the
-    /// read loop, then the port closed. A port that will not close is said.
+    /// waiting on a silent port ends with it); the read loop then releases
+    /// the reader's lock and closes the port, in that order, with no wait
+    /// ([`Self::open_and_read`]). A port that will not close is said.
     pub fn disconnect(&self) {
         if let Some(connection) = self.connection.try_update_value(Option::take).flatten() {
             connection.stop.set(true);
-            let controller = *self;
             leptos::task::spawn_local(async move {
                 serial::cancel(&connection.reader).await;
-                // The loop releases the lock in its own task: wait for it (briefly).
-                for _ in 0..50 {
-                    if connection.released.get() {
-                        break;
-                    }
-                    gloo_timers::future::TimeoutFuture::new(10).await;
-                }
-                match serial::close(&connection.port).await {
-                    Ok(()) => controller
-                        .message
-                        .set(Some("Disconnected from the receiver.".into())),
-                    Err(why) => controller.message.set(Some(format!(
-                        "The receiver's port did not close ({why}): unplug it and plug it in again."
-                    ))),
-                }
             });
         }
         if self.source.get_untracked() == Source::Serial {
@@ -306,26 +292,30 @@ impl LiveController {
         let controller = *self;
         leptos::task::spawn_local(async move {
             if let Some(port) = serial::granted_ports().await.into_iter().next() {
-                controller.open_and_read(port).await;
+                // The rate this port last opened at (another device may use another).
+                let baud = serial::port_key(&port)
+                    .and_then(|key| crate::store::settings::port_baud(&key, &serial::BAUD_RATES))
+                    .unwrap_or_else(|| controller.baud.get_untracked());
+                controller.open_and_read(port, baud).await;
             }
         });
     }
 
-    async fn open_and_read(&self, port: SerialPort) {
+    async fn open_and_read(&self, port: SerialPort, baud: u32) {
         self.demo.set_value(None);
-        if let Err(e) = serial::open(&port, self.baud.get_untracked()).await {
+        if let Err(e) = serial::open(&port, baud).await {
             self.message.set(Some(e.message()));
             return;
         }
+        if let Some(key) = serial::port_key(&port) {
+            crate::store::settings::set_port_baud(&key, baud);
+        }
         self.session.update_value(LiveSession::reset);
         let stop = Rc::new(Cell::new(false));
-        let released = Rc::new(Cell::new(false));
         let reader = serial::reader(&port);
         self.connection.set_value(Some(Connection {
-            port: port.clone(),
             reader: reader.clone(),
             stop: stop.clone(),
-            released: released.clone(),
         }));
         self.source.set(Source::Serial);
         self.message.set(Some("Connected to the receiver.".into()));
@@ -336,8 +326,17 @@ impl LiveController {
             session.update_value(|s| s.feed_with(bytes, now, |p| recording.on_packet(p, now)));
         })
         .await;
-        released.set(true);
-        if !stop.get() {
+        // The reader's lock is released: the port can close.
+        if stop.get() {
+            match serial::close(&port).await {
+                Ok(()) => self
+                    .message
+                    .set(Some("Disconnected from the receiver.".into())),
+                Err(why) => self.message.set(Some(format!(
+                    "The receiver's port did not close ({why}): unplug it and plug it in again."
+                ))),
+            }
+        } else {
             // Not asked to stop: the device went away or the stream ended.
             self.connection.set_value(None);
             self.source.set(Source::None);

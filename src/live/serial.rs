@@ -108,6 +108,17 @@ pub async fn request_port(show_all: bool) -> Result<SerialPort, SerialError> {
     Ok(port.unchecked_into())
 }
 
+/// A port's USB vendor and product ids, `2341:0043`: what the baud rate
+/// it was last opened at is remembered by; `None` for a port without them.
+pub fn port_key(port: &SerialPort) -> Option<String> {
+    let info = port.get_info();
+    Some(format!(
+        "{:04x}:{:04x}",
+        info.get_usb_vendor_id()?,
+        info.get_usb_product_id()?
+    ))
+}
+
 /// Ports this site was already granted (reopened without asking).
 pub async fn granted_ports() -> Vec<SerialPort> {
     let Ok(serial) = serial() else {

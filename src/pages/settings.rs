@@ -26,7 +26,7 @@ pub fn SettingsPage() -> impl IntoView {
                     .map(|b| view! { <option value=b.to_string() selected=move || controller.baud.get() == b>{b.to_string()}</option> })
                     .collect_view()}
             </select>
-            <p class="muted">"Kept on this device; applies the next time the receiver is connected (the project's own receiver: 500000)."</p>
+            <p class="muted">"Kept on this device; applies the next time a receiver is chosen (the project's own receiver: 500000). A receiver reopened on page load uses the rate it last opened at."</p>
             <ReportHeaderForm />
             <TrialTypesEditor />
             <crate::components::BackupPanel />

@@ -18,6 +18,18 @@ pub fn set_baud(baud: u32) {
     let _ = LocalStorage::set(BAUD_KEY, baud);
 }
 
+/// The baud rate `port` (its USB ids, [`crate::live::serial::port_key`])
+/// was last opened at on this device, if it is one of `allowed`.
+pub fn port_baud(port: &str, allowed: &[u32]) -> Option<u32> {
+    let baud: u32 = LocalStorage::get(format!("{BAUD_KEY}.{port}")).ok()?;
+    allowed.contains(&baud).then_some(baud)
+}
+
+/// Keeps the rate `port` opened at, for reopening it on the next page load.
+pub fn set_port_baud(port: &str, baud: u32) {
+    let _ = LocalStorage::set(format!("{BAUD_KEY}.{port}"), baud);
+}
+
 const CLINIC_KEY: &str = "jointlab.clinic";
 const CLINICIAN_KEY: &str = "jointlab.clinician";
 

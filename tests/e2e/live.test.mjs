@@ -249,7 +249,7 @@ test('a cancelled picker and a busy port each get a plain message, and nothing f
   await busy.close();
 });
 
-test('a silent port disconnects cleanly, and a reload reopens the granted port at the baud rate chosen', async () => {
+test('a silent port disconnects cleanly, and a reload reopens the granted port at the baud rate it last opened at', async () => {
   jointlab('simulate', '--scenario', 'fixed-angle-60', '--seed', '4', '-o', work);
   // Three seconds of lines, then silence: the reader waits on a port that says nothing.
   const replay = replayOf(join(work, 'fixed-angle-60.rec.csv')).filter(([offset]) => offset < 3000);
@@ -272,5 +272,13 @@ test('a silent port disconnects cleanly, and a reload reopens the granted port a
   assert.equal(await page.evaluate(() => window.__fakeSerial.baudRate), 500000);
   await page.getByTestId('nav-settings').click();
   assert.equal(await page.getByTestId('baud').inputValue(), '500000');
+  // The rate is the port's: another receiver's 115200 chosen since does
+  // not change what this one (USB 2341:0043) reopens at.
+  await page.getByTestId('baud').selectOption('115200');
+  await page.getByTestId('nav-live').click();
+  await page.reload();
+  await page.getByTestId('connection-message').filter({ hasText: 'Connected to the receiver' }).waitFor({ timeout: 5000 });
+  assert.equal(await page.evaluate(() => window.__fakeSerial.baudRate), 500000);
+  assert.equal(await page.evaluate(() => localStorage.getItem('jointlab.baud.2341:0043')), '500000');
   await page.close();
 });
