@@ -10,19 +10,30 @@ use jointlab_study::import::{self, ImportError, Imported};
 use jointlab_study::Patient;
 use leptos::prelude::*;
 
-/// What a file is, by its name.
+/// What a file is.
 enum Kind {
     Bundle,
     Gzip,
     Text,
 }
 
-fn kind(name: &str) -> Kind {
-    let name = name.to_ascii_lowercase();
-    if name.ends_with(".zip") {
+/// What `file` is, by its first bytes (a zip's `PK\x03\x04`, a gzip's
+/// `1f 8b`), whatever its name says.
+async fn kind(file: &web_sys::File) -> Kind {
+    let head = match file.slice_with_f64_and_f64(0.0, 4.0) {
+        Ok(slice) => wasm_bindgen_futures::JsFuture::from(slice.array_buffer())
+            .await
+            .map(|b| js_sys::Uint8Array::new(&b).to_vec())
+            .unwrap_or_default(),
+        Err(_) => Vec::new(),
+    };
+    if head.starts_with(b"PK\x03\x04") || head.starts_with(b"PK\x05\x06") {
         Kind::Bundle
-    } else if name.ends_with(".gz") {
+    } else if head.starts_with(&[0x1f, 0x8b]) {
         Kind::Gzip
+    } else if file.name().to_ascii_lowercase().ends_with(".zip") {
+        // A damaged zip is still meant as a bundle: its reader says what is wrong.
+        Kind::Bundle
     } else {
         Kind::Text
     }
@@ -39,7 +50,7 @@ impl StudyState {
             let mut report = Vec::new();
             for file in files {
                 let name = file.name();
-                let imported = match (kind(&name), patient_id) {
+                let imported = match (kind(&file).await, patient_id) {
                     (Kind::Bundle, _) => {
                         report.push(state.import_bundle(&store, &file).await);
                         continue;

@@ -45,6 +45,19 @@ test('installable, works with the network gone, and asks for nothing but its own
   await page.getByTestId('nav-trials').click();
   const [download] = await Promise.all([page.waitForEvent('download'), page.getByTestId('export-csv').first().click()]);
   await download.path();
+  // The bundle out and back in, and a backup out and back in (encrypted).
+  const [zip] = await Promise.all([page.waitForEvent('download'), page.getByTestId('export-zip').click()]);
+  await page.getByTestId('nav-patients').click();
+  await page.getByTestId('bundle-import').setInputFiles(await zip.path());
+  await page.getByTestId('study-message').filter({ hasText: 'trials imported' }).waitFor({ timeout: 20000 });
+  await page.getByTestId('nav-settings').click();
+  await page.getByTestId('backup-passphrase').fill('audit');
+  const [backup] = await Promise.all([page.waitForEvent('download'), page.getByTestId('backup-write').click()]);
+  await page.getByTestId('restore-file').setInputFiles(await backup.path());
+  await page.getByTestId('restore-passphrase').fill('audit');
+  await page.getByTestId('restore-start').click();
+  await page.getByTestId('restore-message').filter({ hasText: 'Restored' }).waitFor({ timeout: 20000 });
+  await page.getByTestId('nav-trials').click();
   const origin = new URL(app.server.url).origin;
   const foreign = requests.filter((u) => !u.startsWith(origin) && !u.startsWith('blob:') && !u.startsWith('data:'));
   assert.deepEqual(foreign, [], 'no request leaves the app origin');
