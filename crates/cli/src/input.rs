@@ -52,9 +52,12 @@ fn read_capped(path: &Path, cap: u64) -> Result<Recording> {
         ReadError::Format(e) => anyhow::anyhow!("{shown}: {e}"),
     })?;
     if recording.rows.is_empty() {
-        match recording.malformed_lines.first() {
-            Some((line, reason)) => bail!(
-                "{shown}: line {line}: no well-formed data row in the file (first problem: {reason})"
+        match recording.main_problem() {
+            Some((reason, line)) => bail!(
+                "{shown}: no well-formed data row in the file: mostly {reason}{} ({})",
+                line.map(|l| format!(", first at line {l}"))
+                    .unwrap_or_default(),
+                recording.malformed.describe()
             ),
             None => bail!("{shown}: no data rows: not a recording"),
         }

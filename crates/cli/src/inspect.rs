@@ -94,14 +94,19 @@ fn to_table(sensors: &[(SensorId, StreamStats)], recording: &Recording) -> Strin
     let total = recording.malformed.total();
     out += &format!("malformed lines: {total}");
     if total > 0 {
-        let reasons: Vec<String> = Malformed::ALL
-            .iter()
-            .filter(|r| recording.malformed.get(**r) > 0)
-            .map(|r| format!("{} {}", r.key(), recording.malformed.get(*r)))
+        // The most frequent reason first: what is mainly wrong.
+        let reasons: Vec<String> = recording
+            .malformed
+            .by_count()
+            .into_iter()
+            .map(|(r, n)| format!("{} {n}", r.key()))
             .collect();
         out += &format!(" ({})", reasons.join(", "));
-        if let Some((line, reason)) = recording.malformed_lines.first() {
-            out += &format!("; first at line {line}: {reason}");
+        if let Some((reason, line)) = recording.main_problem() {
+            out += &format!("; mostly {reason}");
+            if let Some(line) = line {
+                out += &format!(", first at line {line}");
+            }
         }
     }
     out.push('\n');

@@ -69,7 +69,9 @@ fn table_names_sensors_and_malformed_lines() {
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.lines().nth(1).unwrap().starts_with("11 "), "{text}");
     assert!(
-        text.contains("malformed lines: 2 (field_count 2); first at line"),
+        text.contains(
+            "malformed lines: 2 (field_count 2); mostly wrong number of fields, first at line"
+        ),
         "{text}"
     );
 }
@@ -93,7 +95,22 @@ fn unusable_input_is_one_line_naming_file_and_line_with_exit_1() {
     let empty = temp_file("noise.csv", "hello\nworld\n");
     let out = jointlab(&["inspect", empty.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("line 1: no well-formed data row"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains(
+        "noise.csv: no well-formed data row in the file: mostly wrong number of fields, first at line 1 (2 wrong number of fields)"
+    ));
+    // The main problem is named first, not the first line's: one row with
+    // a letter in it, then many with a field missing.
+    let mut text = String::from("11,1,2,3,4,5,6,7,8,9,x\n");
+    for k in 0..50 {
+        text += &format!("11,{k},2,3,4,5,6,7,8,9\n");
+    }
+    let mostly = temp_file("mostly.csv", &text);
+    let out = jointlab(&["inspect", mostly.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("mostly wrong number of fields, first at line 2 (50 wrong number of fields, 1 a field is not a whole number)"),
+        "{err}"
+    );
 }
 
 #[test]

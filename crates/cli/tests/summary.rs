@@ -70,7 +70,7 @@ fn one_row_per_recording_with_repetitions_and_errors() {
         assert!(r[col("error")].is_empty());
     }
     assert!(
-        rows[1][col("error")].contains("notes.csv: line 1: no well-formed data row"),
+        rows[1][col("error")].contains("notes.csv: no well-formed data row in the file: mostly wrong number of fields, first at line 1"),
         "{:?}",
         &rows[1]
     );

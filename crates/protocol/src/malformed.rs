@@ -100,6 +100,25 @@ impl MalformedCounts {
             .filter(|&(_, n)| n > 0)
     }
 
+    /// The reasons that occurred, the most frequent first (ties in
+    /// [`Malformed::ALL`] order): the first is what is mainly wrong.
+    pub fn by_count(&self) -> alloc::vec::Vec<(Malformed, u64)> {
+        let mut out: alloc::vec::Vec<(Malformed, u64)> = self.nonzero().collect();
+        out.sort_by(|a, b| b.1.cmp(&a.1));
+        out
+    }
+
+    /// Every reason with its count, the most frequent first:
+    /// `400 wrong number of fields, 12 a field is not a whole number`.
+    pub fn describe(&self) -> alloc::string::String {
+        let parts: alloc::vec::Vec<alloc::string::String> = self
+            .by_count()
+            .into_iter()
+            .map(|(r, n)| alloc::format!("{n} {r}"))
+            .collect();
+        parts.join(", ")
+    }
+
     /// Adds another tally to this one.
     pub fn merge(&mut self, other: &MalformedCounts) {
         for (mine, theirs) in self.counts.iter_mut().zip(other.counts) {
@@ -111,6 +130,28 @@ impl MalformedCounts {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_most_frequent_reason_comes_first() {
+        let mut c = MalformedCounts::default();
+        c.add(Malformed::FieldCount);
+        for _ in 0..3 {
+            c.add(Malformed::BadChecksum);
+        }
+        c.add(Malformed::NotANumber);
+        assert_eq!(
+            c.by_count(),
+            [
+                (Malformed::BadChecksum, 3),
+                (Malformed::FieldCount, 1),
+                (Malformed::NotANumber, 1)
+            ]
+        );
+        assert_eq!(
+            c.describe(),
+            "3 checksum mismatch, 1 wrong number of fields, 1 a field is not a whole number"
+        );
+    }
 
     #[test]
     fn counts_by_reason_and_total() {

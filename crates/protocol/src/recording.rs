@@ -580,6 +580,18 @@ impl Recording {
         writer.into_inner()
     }
 
+    /// What is mainly wrong with the rejected rows: the most frequent
+    /// reason, and the line of its first row when it is among those kept.
+    pub fn main_problem(&self) -> Option<(Malformed, Option<u64>)> {
+        let (reason, _) = *self.malformed.by_count().first()?;
+        let line = self
+            .malformed_lines
+            .iter()
+            .find(|(_, r)| *r == reason)
+            .map(|(line, _)| *line);
+        Some((reason, line))
+    }
+
     /// The distinct sensor ids, in ascending order.
     pub fn sensor_ids(&self) -> Vec<SensorId> {
         let mut ids: Vec<SensorId> = self.rows.iter().map(|r| r.packet.id).collect();

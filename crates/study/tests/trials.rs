@@ -757,3 +757,18 @@ fn a_bundle_imports_back_with_its_patients_markers_and_gaps_and_bad_zips_are_nam
         "{e}"
     );
 }
+
+#[test]
+fn an_import_refused_for_its_rows_names_the_main_problem_with_a_count_per_reason() {
+    let mut text = format!("{HEADER}\n1,11,1,2,3,4,5,6,7,8,9,x\n");
+    for k in 0..30 {
+        text += &format!("{k},11,{k},2,3,4,5,6,7,8,9\n");
+    }
+    text += "99,11,1,2,3,4,5,6,7,8,9,10\n";
+    let e = import("mostly.csv", text.as_bytes(), 1, "x", 0.0).unwrap_err();
+    assert_eq!(e.line, Some(3), "the main problem's first line, not line 2");
+    assert_eq!(
+        e.message,
+        "wrong number of fields; 31 of 32 data rows are not well formed (30 wrong number of fields, 1 a field is not a whole number), so this is not read as a recording"
+    );
+}

@@ -158,13 +158,14 @@ fn validate(
     let side = process::wrist_side(&recording.metadata).map_err(|e| error(None, e))?;
     let malformed = recording.malformed.total();
     let data_rows = recording.rows.len() as u64 + malformed;
-    if let Some(&(line, reason)) = recording.malformed_lines.first() {
+    if let Some((reason, line)) = recording.main_problem() {
         if recording.rows.is_empty() || malformed as f64 > MAX_MALFORMED_FRACTION * data_rows as f64
         {
             return Err(error(
-                Some(line),
+                line,
                 format!(
-                    "{reason}; {malformed} of {data_rows} data rows are not well formed, so this is not read as a recording"
+                    "{reason}; {malformed} of {data_rows} data rows are not well formed ({}), so this is not read as a recording",
+                    recording.malformed.describe()
                 ),
             ));
         }
