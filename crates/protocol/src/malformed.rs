@@ -104,7 +104,7 @@ impl MalformedCounts {
     /// [`Malformed::ALL`] order): the first is what is mainly wrong.
     pub fn by_count(&self) -> alloc::vec::Vec<(Malformed, u64)> {
         let mut out: alloc::vec::Vec<(Malformed, u64)> = self.nonzero().collect();
-        out.sort_by(|a, b| b.1.cmp(&a.1));
+        out.sort_by_key(|&(_, n)| core::cmp::Reverse(n));
         out
     }
 
