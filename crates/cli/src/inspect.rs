@@ -2,7 +2,6 @@
 
 use crate::input::read_recording;
 use anyhow::Result;
-use jointlab_protocol::malformed::Malformed;
 use jointlab_protocol::recording::Recording;
 use jointlab_protocol::summary::sensor_stats;
 use jointlab_protocol::SensorId;
