@@ -2,7 +2,7 @@
 //! (`cargo test --target wasm32-unknown-unknown --test store`).
 #![cfg(target_arch = "wasm32")]
 
-use jointlab::store::{Store, SCHEMA_VERSION};
+use jointlab::store::{Store, StoreError, SCHEMA_VERSION};
 use jointlab_study::{
     CalibrationKind, CalibrationRecord, Chunk, Patient, Trial, TrialStatus, UnitRecord,
 };
@@ -48,7 +48,10 @@ async fn patients_trials_and_chunks_round_trip() {
         .save_patient(&Patient::with_code("cp-01"))
         .await
         .unwrap_err();
-    assert!(err.0.contains("already exists"), "{err}");
+    assert!(
+        matches!(&err, StoreError::Refused(m) if m.contains("already exists")),
+        "{err}"
+    );
     assert_eq!(store.patients().await.unwrap().len(), 1);
 
     let mut t = trial(id);

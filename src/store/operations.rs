@@ -12,44 +12,66 @@ use indexed_db_futures::KeyRange;
 use jointlab_study::{CalibrationRecord, Chunk, Patient, Study, Trial, TrialStatus, UnitRecord};
 use std::fmt;
 
-/// A storage failure, in words (the browser's own message included).
+/// A storage failure: what kind, and in words (the browser's own message included).
 #[derive(Clone, Debug, PartialEq)]
-pub struct StoreError(pub String);
+pub enum StoreError {
+    /// The browser refused a write for lack of space (`QuotaExceededError`).
+    Quota(String),
+    /// A trial being recorded was not deleted or changed; `kept` says
+    /// what was spared ("nothing was deleted").
+    BeingRecorded { trial_id: u32, kept: &'static str },
+    /// A record the model's rules refuse, or one that is gone.
+    Refused(String),
+    /// Anything else the browser reported.
+    Browser(String),
+}
 
 impl fmt::Display for StoreError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+        match self {
+            StoreError::Quota(m) | StoreError::Refused(m) | StoreError::Browser(m) => {
+                f.write_str(m)
+            }
+            StoreError::BeingRecorded { trial_id, kept } => write!(
+                f,
+                "trial {trial_id} is being recorded: stop the recording first ({kept})"
+            ),
+        }
     }
 }
 
 impl StoreError {
     /// Whether the browser refused the write for lack of space.
     pub fn is_quota(&self) -> bool {
-        self.0.contains("QuotaExceeded") || self.0.to_lowercase().contains("quota")
+        matches!(self, StoreError::Quota(_))
     }
 }
 
 impl From<indexed_db_futures::error::Error> for StoreError {
     fn from(e: indexed_db_futures::error::Error) -> Self {
-        StoreError(format!("storage: {e}"))
+        use indexed_db_futures::error::{DomException, Error};
+        let message = format!("storage: {e}");
+        match &e {
+            Error::DomException(DomException::Other(d)) if d.name() == "QuotaExceededError" => {
+                StoreError::Quota(message)
+            }
+            _ => StoreError::Browser(message),
+        }
     }
 }
 
 impl From<indexed_db_futures::error::OpenDbError> for StoreError {
     fn from(e: indexed_db_futures::error::OpenDbError) -> Self {
-        StoreError(format!("opening the database: {e}"))
+        StoreError::Browser(format!("opening the database: {e}"))
     }
 }
 
 pub(super) type Result<T> = std::result::Result<T, StoreError>;
 
-/// The refusal to delete or change a trial that is being recorded.
-/// A recording trial refused an operation; `kept` says what was spared
-/// ("nothing was deleted").
-pub(super) fn being_recorded(trial_id: u32, kept: &str) -> StoreError {
-    StoreError(format!(
-        "trial {trial_id} is being recorded: stop the recording first ({kept})"
-    ))
+/// The refusal to delete or change a trial that is being recorded;
+/// `kept` says what was spared ("nothing was deleted").
+pub(super) fn being_recorded(trial_id: u32, kept: &'static str) -> StoreError {
+    StoreError::BeingRecorded { trial_id, kept }
 }
 
 /// An open database.
@@ -144,7 +166,7 @@ impl Store {
 
     /// Saves a study (validated first); returns its id.
     pub async fn save_study(&self, study: &Study) -> Result<u32> {
-        study.validate().map_err(StoreError)?;
+        study.validate().map_err(StoreError::Refused)?;
         self.put_record(STUDIES, study, study.id).await
     }
 
@@ -157,7 +179,7 @@ impl Store {
         let others = self.patients().await?;
         patient
             .validate(&others)
-            .map_err(|e| StoreError(e.to_string()))?;
+            .map_err(|e| StoreError::Refused(e.to_string()))?;
         self.put_record(PATIENTS, patient, patient.id).await
     }
 
@@ -253,7 +275,7 @@ impl Store {
     pub async fn save_trial(&self, trial: &Trial) -> Result<()> {
         let id = trial
             .id
-            .ok_or_else(|| StoreError("a trial without an id cannot be updated".into()))?;
+            .ok_or_else(|| StoreError::Refused("a trial without an id cannot be updated".into()))?;
         self.put_record(TRIALS, trial, Some(id)).await.map(|_| ())
     }
 
@@ -273,12 +295,14 @@ impl Store {
             .build()?;
         let trials = tx.object_store(TRIALS)?;
         let Some(mut trial): Option<Trial> = trials.get(trial_id).serde()?.await? else {
-            return Err(StoreError(format!("trial {trial_id} is no longer stored")));
+            return Err(StoreError::Refused(format!(
+                "trial {trial_id} is no longer stored"
+            )));
         };
         if trial.status == TrialStatus::Recording {
             return Err(being_recorded(trial_id, "nothing was changed"));
         }
-        edit(&mut trial).map_err(StoreError)?;
+        edit(&mut trial).map_err(StoreError::Refused)?;
         trial.id = Some(trial_id);
         trials.put(&trial).serde()?.await?;
         tx.commit().await?;
@@ -288,7 +312,7 @@ impl Store {
     /// Appends a chunk and saves its trial's new counts, together.
     pub async fn append_chunk(&self, trial: &Trial, chunk: &Chunk) -> Result<()> {
         if trial.id != Some(chunk.trial_id) {
-            return Err(StoreError(format!(
+            return Err(StoreError::Refused(format!(
                 "chunk {} belongs to trial {}, not to {:?}",
                 chunk.seq, chunk.trial_id, trial.id
             )));
