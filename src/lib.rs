@@ -5,10 +5,11 @@
 //!
 //! Layout: [`app`] is the shell, [`components`] the reusable pieces,
 //! [`pages`] one module per navigation target, [`build_info`] what the About
-//! panel reports.
+//! panel reports, [`clock`] the page's monotonic clock.
 
 pub mod app;
 pub mod build_info;
+pub mod clock;
 pub mod components;
 pub mod live;
 pub mod pages;

@@ -6,6 +6,7 @@
 use super::demo::DemoSource;
 use super::serial::{self, SerialError};
 use super::session::{LiveSession, LiveSnapshot, UnitHistory};
+use crate::clock::now_ms;
 use crate::study::RecordingController;
 use jointlab_fusion::Roles;
 use jointlab_protocol::SensorId;
@@ -76,13 +77,6 @@ fn unit_history(records: &[UnitRecord]) -> Vec<UnitHistory> {
             })
         })
         .collect()
-}
-
-/// Host time in ms (the page's monotonic clock).
-pub fn now_ms() -> f64 {
-    web_sys::window()
-        .and_then(|w| w.performance())
-        .map_or(0.0, |p| p.now())
 }
 
 impl LiveController {

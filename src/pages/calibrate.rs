@@ -4,7 +4,8 @@
 //! per sensor (six-face) or per pair (table, zero) and goes into the
 //! metadata of every trial recorded after it.
 
-use crate::live::controller::{now_ms, LiveController, Source};
+use crate::clock::now_ms;
+use crate::live::controller::{LiveController, Source};
 use crate::study::{epoch_ms, local_time, RecordingController, StudyState};
 use jointlab_fusion::calibration::{self, CalibrationError};
 use jointlab_fusion::{Calibration, Method, Roles, TwoSensorInput};

@@ -4,7 +4,7 @@
 
 use super::liveness::TrialLock;
 use super::{epoch_ms, StudyState};
-use crate::live::controller::now_ms;
+use crate::clock::now_ms;
 use crate::store::Store;
 use jointlab_fusion::Roles;
 use jointlab_protocol::recording::Recording;

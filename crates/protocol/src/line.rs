@@ -19,8 +19,7 @@ use crate::radio::RadioPacket;
 pub const V1_FIELDS: usize = 11;
 /// The v2 field count, the `v2` tag included.
 pub const V2_FIELDS: usize = 16;
-/// Written by v2 firmware when it cannot measure its battery.
-pub const BATTERY_UNKNOWN: u8 = 255;
+pub use crate::packet::BATTERY_UNKNOWN;
 
 /// Parses one line (no `\n`; a single trailing `\r` is allowed).
 pub fn parse_line(line: &[u8]) -> Result<Packet, Malformed> {

@@ -102,6 +102,7 @@ impl MalformedCounts {
 
     /// The reasons that occurred, the most frequent first (ties in
     /// [`Malformed::ALL`] order): the first is what is mainly wrong.
+    #[cfg(feature = "alloc")]
     pub fn by_count(&self) -> alloc::vec::Vec<(Malformed, u64)> {
         let mut out: alloc::vec::Vec<(Malformed, u64)> = self.nonzero().collect();
         out.sort_by_key(|&(_, n)| core::cmp::Reverse(n));
@@ -110,6 +111,7 @@ impl MalformedCounts {
 
     /// Every reason with its count, the most frequent first:
     /// `400 wrong number of fields, 12 a field is not a whole number`.
+    #[cfg(feature = "alloc")]
     pub fn describe(&self) -> alloc::string::String {
         let parts: alloc::vec::Vec<alloc::string::String> = self
             .by_count()

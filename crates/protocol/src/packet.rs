@@ -49,6 +49,10 @@ impl fmt::Display for SensorId {
     }
 }
 
+/// The battery byte of a v2 line or radio packet when the firmware cannot
+/// measure its battery.
+pub const BATTERY_UNKNOWN: u8 = 255;
+
 /// Extra fields that only the project's own v2 firmware sends.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct Status {

@@ -15,8 +15,7 @@
 //! The dongle checks the CRC and passes it on in its v2 text line, so the
 //! host can check the same CRC again after the USB hop.
 
-use crate::line::BATTERY_UNKNOWN;
-use crate::packet::{Packet, SensorId, Status};
+use crate::packet::{Packet, SensorId, Status, BATTERY_UNKNOWN};
 use crc::{Crc, CRC_16_IBM_3740};
 
 /// On the ATmega328P, constant tables live in its 2 KB of RAM, so the
