@@ -7,11 +7,11 @@
 use crate::clock::now_ms;
 use crate::live::controller::{LiveController, Source};
 use crate::study::{epoch_ms, local_time, RecordingController, StudyState};
-use jointlab_fusion::calibration::{self, CalibrationError};
-use jointlab_fusion::{Calibration, Method, Roles, TwoSensorInput};
+use jointlab_fusion::{Roles, TwoSensorInput};
 use jointlab_protocol::recording::{Recording, Row};
 use jointlab_protocol::SensorId;
-use jointlab_study::process::{format_sensor, parse_sensor};
+use jointlab_study::guided;
+use jointlab_study::process::parse_sensor;
 use jointlab_study::{CalibrationKind, CalibrationRecord};
 use leptos::prelude::*;
 
@@ -44,7 +44,8 @@ enum Phase {
     Capturing { started_ms: f64 },
 }
 
-/// Works out a calibration from captured rows.
+/// Works out a calibration from captured rows, by the rules of
+/// [`jointlab_study::guided`].
 fn compute(
     kind: CalibrationKind,
     rows: Vec<Row>,
@@ -60,68 +61,22 @@ fn compute(
     let now = epoch_ms();
     match kind {
         CalibrationKind::SixFace => {
-            let input = TwoSensorInput::from_recording(
-                &recording,
-                Roles {
-                    hand: sensor,
-                    forearm: sensor,
-                },
-            );
-            let c =
-                calibration::six_face(&input.hand).map_err(|e: CalibrationError| e.to_string())?;
-            Ok(CalibrationRecord {
-                key: CalibrationRecord::key_for(kind, &sensor.to_string(), None),
-                kind,
-                sensor: sensor.to_string(),
-                forearm: None,
-                offset_deg: None,
-                sensor_calibration: Some(format_sensor(&c)),
-                measured_epoch_ms: now,
-            })
+            let one = Roles {
+                hand: sensor,
+                forearm: sensor,
+            };
+            let input = TwoSensorInput::from_recording(&recording, one);
+            let c = guided::six_face(&input.hand)?;
+            Ok(guided::sensor_record(sensor, &c, now))
         }
         CalibrationKind::Table | CalibrationKind::Zero => {
             let (hand, forearm) = (roles.hand.to_string(), roles.forearm.to_string());
             let mut input = TwoSensorInput::from_recording(&recording, roles);
-            // The sensors' own six-face corrections apply first, as in trials.
-            for (id, series) in [(&hand, &mut input.hand), (&forearm, &mut input.forearm)] {
-                if let Some(c) = stored
-                    .iter()
-                    .find(|r| r.kind == CalibrationKind::SixFace && &r.sensor == id)
-                    .and_then(|r| r.sensor_calibration.as_deref())
-                {
-                    parse_sensor(c)?.apply(series);
-                }
-            }
-            let table = stored
-                .iter()
-                .find(|r| {
-                    r.kind == CalibrationKind::Table
-                        && r.sensor == hand
-                        && r.forearm.as_deref() == Some(&forearm)
-                })
-                .and_then(|r| r.offset_deg)
-                .unwrap_or(0.0);
+            guided::apply_six_face(stored, &mut input, &hand, &forearm)?;
+            let table = guided::stored_table_offset(stored, &hand, &forearm);
             // Measured in the sign the live view shows (the user's "this is flexion").
-            let base = Calibration {
-                table_offset_deg: if kind == CalibrationKind::Zero {
-                    table
-                } else {
-                    0.0
-                },
-                zero_offset_deg: 0.0,
-                flexion_reversed,
-            };
-            let offset = calibration::still_offset(&input, Method::Best, &base)
-                .map_err(|e| e.to_string())?;
-            Ok(CalibrationRecord {
-                key: CalibrationRecord::key_for(kind, &hand, Some(&forearm)),
-                kind,
-                sensor: hand,
-                forearm: Some(forearm),
-                offset_deg: Some(offset),
-                sensor_calibration: None,
-                measured_epoch_ms: now,
-            })
+            let offset = guided::pair_offset(kind, &input, table, flexion_reversed)?;
+            Ok(guided::pair_record(kind, &hand, &forearm, offset, now))
         }
     }
 }

@@ -67,8 +67,10 @@ test('the wrist measured defaults from the patient, names deviation, and is edit
   const [header, first] = summary.text.trim().split('\n').map((l) => l.split(','));
   const cell = (name) => first[header.indexOf(name)];
   assert.equal(cell('side'), 'right');
-  assert.equal(Number(cell('max_radial_deg')).toFixed(1), left.ulnar.toFixed(1));
-  assert.equal(Number(cell('max_ulnar_deg')).toFixed(1), left.radial.toFixed(1));
+  // The page shows one decimal of the figure the summary gives in full.
+  const near = (a, b) => Math.abs(a - b) <= 0.05 + 1e-9;
+  assert.ok(near(Number(cell('max_radial_deg')), left.ulnar), `${cell('max_radial_deg')} against ${left.ulnar}`);
+  assert.ok(near(Number(cell('max_ulnar_deg')), left.radial), `${cell('max_ulnar_deg')} against ${left.radial}`);
   assert.equal(cell('deviation'), 'measured');
 
   // Not recorded: the extremes stay, unnamed, and the reason is said.

@@ -6,11 +6,11 @@
 use crate::angles::parse_id;
 use crate::input::read_recording;
 use anyhow::{anyhow, Result};
-use jointlab_fusion::calibration;
 use jointlab_fusion::wrist::axes::AxisParams;
 use jointlab_fusion::wrist::{self, AxisSearch, WristParams};
-use jointlab_fusion::{Calibration, Method, Roles, TwoSensorInput};
+use jointlab_fusion::{Roles, TwoSensorInput};
 use jointlab_protocol::SensorId;
+use jointlab_study::{guided, CalibrationKind};
 use std::path::PathBuf;
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -65,7 +65,7 @@ pub fn run(args: &Args) -> Result<()> {
                     forearm: sensor,
                 },
             );
-            let c = calibration::six_face(&input.hand).map_err(|e| anyhow!("{shown}: {e}"))?;
+            let c = guided::six_face(&input.hand).map_err(|e| anyhow!("{shown}: {e}"))?;
             println!(
                 "sensor {sensor}: accelerometer offsets {:?} g, scales {:?}, gyroscope bias {:?} deg/s",
                 c.accel_offset_g, c.accel_scale, c.gyro_bias_dps
@@ -126,15 +126,12 @@ pub fn run(args: &Args) -> Result<()> {
             let roles = pair()?;
             let (input, from_file) = jointlab_study::process::calibrated_input(&recording, roles)
                 .map_err(|e| anyhow!("{shown}: {e}"))?;
-            let base = match args.kind {
-                Kind::Zero => Calibration {
-                    table_offset_deg: args.table_offset.unwrap_or(from_file.table_offset_deg),
-                    zero_offset_deg: 0.0,
-                    ..from_file
-                },
-                _ => Calibration::default(),
+            let kind = match args.kind {
+                Kind::Zero => CalibrationKind::Zero,
+                _ => CalibrationKind::Table,
             };
-            let offset = calibration::still_offset(&input, Method::Best, &base)
+            let table = args.table_offset.unwrap_or(from_file.table_offset_deg);
+            let offset = guided::pair_offset(kind, &input, table, from_file.flexion_reversed)
                 .map_err(|e| anyhow!("{shown}: {e}"))?;
             let key = if matches!(args.kind, Kind::Table) {
                 "table_offset_deg"

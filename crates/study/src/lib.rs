@@ -15,6 +15,7 @@
 //! | [`selection`] | the part of a trial that counts (its trim) |
 //! | [`trial_protocol`] | a trial type's instruction, countdown and automatic stop |
 //! | [`units`] | each sensor's unit history: what its finished trials showed of its errors |
+//! | [`guided`] | the guided calibrations' rules (six-face, table, zero), for the page and the CLI |
 //! | [`import`] | validating a Recording CSV from disk into a trial and its chunks |
 //! | [`backup`] | the whole store in one file, and restoring or merging it |
 //! | [`export`] | the Recording, processed and summary CSVs, the XLSX workbook and the zip bundle |
@@ -24,6 +25,7 @@ pub mod analysis;
 pub mod assemble;
 pub mod backup;
 pub mod export;
+pub mod guided;
 pub mod import;
 pub mod markers;
 pub mod model;
