@@ -176,6 +176,8 @@ test('a large import is read in slices with its progress shown while a trial rec
   assert.ok(progress.length >= 3 && progress.every((p) => /^Importing big\.csv: \d+ %/.test(p)), `the progress moved: ${progress}`);
   assert.ok(!(await page.getByTestId('import-progress').isVisible()), 'the progress goes when done');
   await page.getByTestId('nav-live').click();
+  // Enough lines to compare, however fast the import went (it may take under 5 s).
+  await page.waitForFunction(() => Number(document.querySelector('[data-testid="record-samples"]').dataset.samples) > 1200, null, { timeout: 20000 });
   await page.getByTestId('stop').click();
   await page.getByTestId('record-message').filter({ hasText: 'saved' }).waitFor({ timeout: 10000 });
   await openTrials(page, 'CP-BIG');

@@ -243,8 +243,11 @@ test(`a two-sided visit by ${mode}: the report matches the truth and the command
     assert.match(text, new RegExp(`^${side[0].toUpperCase()}${side.slice(1)} wrist: trial \\d+, flexion up to ${flexion[side].toFixed(1)}° and extension to ${(await shown('extension', side)).toFixed(1)}°$`), text);
     assert.equal(await page.getByTestId(`visit-plot-${side}`).locator('canvas[role="img"]').count(), 1);
   }
+  // The page takes the difference of the full figures, the test of the shown ones: within a tenth.
   const difference = flexion.left - flexion.right;
-  assert.equal(await cell('flexion', 'visit-difference'), `${difference >= 0 ? '+' : ''}${difference.toFixed(1)}°`);
+  const shownDifference = await cell('flexion', 'visit-difference');
+  assert.match(shownDifference, /^[+-]\d+\.\d°$/);
+  assert.ok(Math.abs(parseFloat(shownDifference) - difference) <= 0.1 + 1e-9, `${shownDifference} against ${difference}`);
 
   // The exported files: each trial's window in the simulator's time, and `jointlab summary` on them.
   const folder = join(work, `bundle-${mode}`);
