@@ -30,6 +30,10 @@ pub struct ImuModel {
     pub scale_error_sigma: f64,
     /// Standard deviation of each cross-axis coupling, fraction (datasheet: ±2 %).
     pub cross_axis_sigma: f64,
+    /// Standard deviation of the accelerometer's common gain error, every
+    /// axis alike, fraction (real units: the two OpenAXES sensors read 4 %
+    /// low in every pose).
+    pub accel_gain_sigma: f64,
     /// Zero-rate offset random walk, deg/s/sqrt(s) (temperature and ageing drift).
     pub gyro_bias_walk_dps_per_sqrt_s: f64,
     /// DLPF bandwidth, Hz (the MPU's `DLPF_CFG = 3` is 44 Hz).
@@ -51,6 +55,7 @@ impl ImuModel {
         accel_offset_sigma_g: 0.02,
         scale_error_sigma: 0.01,
         cross_axis_sigma: 0.005,
+        accel_gain_sigma: 0.02,
         gyro_bias_walk_dps_per_sqrt_s: 0.002,
         dlpf_hz: 44.0,
         scale: Scale::THESIS,
@@ -66,6 +71,7 @@ impl ImuModel {
         accel_offset_sigma_g: 0.06,
         scale_error_sigma: 0.025,
         cross_axis_sigma: 0.015,
+        accel_gain_sigma: 0.04,
         gyro_bias_walk_dps_per_sqrt_s: 0.01,
         dlpf_hz: 44.0,
         scale: Scale::THESIS,
@@ -81,6 +87,7 @@ impl ImuModel {
         accel_offset_sigma_g: 0.0,
         scale_error_sigma: 0.0,
         cross_axis_sigma: 0.0,
+        accel_gain_sigma: 0.0,
         gyro_bias_walk_dps_per_sqrt_s: 0.0,
         dlpf_hz: 1e9,
         scale: Scale::THESIS,
@@ -125,12 +132,17 @@ impl ImuUnit {
         };
         let gyro_matrix = matrix(rng);
         let accel_matrix = matrix(rng);
+        let gyro_offset_dps = rng.normal3(model.gyro_offset_sigma_dps);
+        let accel_offset_g = rng.normal3(model.accel_offset_sigma_g);
+        let hard_iron_ut = rng.normal3(model.mag_hard_iron_sigma_ut);
+        // Drawn last, so that a unit's other errors are those of a model without it.
+        let accel_gain = 1.0 + model.accel_gain_sigma * rng.normal();
         Self {
-            gyro_offset_dps: rng.normal3(model.gyro_offset_sigma_dps),
-            accel_offset_g: rng.normal3(model.accel_offset_sigma_g),
+            gyro_offset_dps,
+            accel_offset_g,
             gyro_matrix,
-            accel_matrix,
-            hard_iron_ut: rng.normal3(model.mag_hard_iron_sigma_ut),
+            accel_matrix: accel_gain * accel_matrix,
+            hard_iron_ut,
         }
     }
 }

@@ -2,10 +2,12 @@
 //!
 //! Where the motion is gentle an accelerometer reads gravity alone: 1 g in
 //! every pose. A unit's offsets `b` and its scale and cross-axis errors
-//! `S` (measured = (I + S) true + b) make the magnitude vary with the pose
-//! and tilt each inclination it reads (0.02 g is 1.1 deg), an error no
-//! filter removes: it comes back with the pose. The poses a trial visits
-//! show part of `b` and `S`; a prior holds the rest at zero (a maximum a
+//! `S` (measured = (1 + c) (I + S) true + b, `c` a gain common to every
+//! axis) make the magnitude vary with the pose and tilt each inclination
+//! it reads (0.02 g is 1.1 deg), an error no filter removes: it comes back
+//! with the pose; `c` changes every magnitude alike and tilts nothing. The
+//! poses a trial visits show part of `b`, `S` and `c`; a prior holds the
+//! rest at zero (a maximum a
 //! posteriori fit), so a trial that stays in one pose changes the
 //! magnitude there and no inclination. Only the symmetric part of `S` is
 //! seen (a rotation keeps every magnitude); the rest is a mounting offset.
@@ -36,6 +38,15 @@ const PRIOR_SCALE_SD: f64 = 0.03;
 /// Frobenius norm), so that a single pose's correction scales it and
 /// does not tilt it.
 const PRIOR_CROSS_SD: f64 = PRIOR_SCALE_SD * core::f64::consts::FRAC_1_SQRT_2;
+/// ... and a common gain error, every axis alike, of this size: broad,
+/// for it is the one error that tilts no pose. Where the poses are few or
+/// lie on one arc, the data cannot tell a magnitude off alike in all of
+/// them from offsets along them; offsets applied wrongly tilt every other
+/// pose, a gain applied wrongly tilts none. Real units show it: the two
+/// OpenAXES sensors read 4.5 % low in every pose (the data sheet allows
+/// 3 %); read as offsets (0.03 g), their hinge angle was 0.22 and 0.23 deg
+/// further off.
+const PRIOR_GAIN_SD: f64 = 0.1;
 /// Gauss-Newton steps (the model is linearised about the last estimate):
 /// this many plain least-squares ones first, since at zero the poses
 /// that show the errors best are the furthest from 1 g ...
@@ -43,9 +54,9 @@ const PLAIN_ITERATIONS: usize = 3;
 /// ... then this many with the robust weights taken at the estimate.
 const ROBUST_ITERATIONS: usize = 5;
 
-type Params = SVector<f64, 9>;
+type Params = SVector<f64, 10>;
 
-/// An accelerometer's correction: `true = (I + scale)^-1 (measured - offset)`.
+/// An accelerometer's correction: `true = (I + scale)^-1 (measured - offset) / (1 + gain)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AccelFit {
     pub offset_g: DVec3,
@@ -53,6 +64,9 @@ pub struct AccelFit {
     pub scale: DMat3,
     /// How many distinct poses the fit saw.
     pub poses: usize,
+    /// The common gain error: every axis reads `1 + gain` times what
+    /// `scale` alone makes it.
+    pub gain: f64,
 }
 
 impl Default for AccelFit {
@@ -61,6 +75,7 @@ impl Default for AccelFit {
             offset_g: DVec3::ZERO,
             scale: DMat3::ZERO,
             poses: 0,
+            gain: 0.0,
         }
     }
 }
@@ -84,14 +99,21 @@ impl AccelFit {
 
     /// The corrected reading, g.
     pub fn apply(&self, accel_g: DVec3) -> DVec3 {
-        (DMat3::IDENTITY + self.scale).inverse() * (accel_g - self.offset_g)
+        (DMat3::IDENTITY + self.scale).inverse() * (accel_g - self.offset_g) / (1.0 + self.gain)
     }
 
-    /// One Gauss-Newton step of the posterior over the nine parameters
-    /// `[b_x, b_y, b_z, S_xx, S_yy, S_zz, S_xy, S_xz, S_yz]`.
+    /// What a unit with these errors reads where the truth is `true_g`, g
+    /// ([`Self::apply`] undone).
+    #[cfg(test)]
+    pub(crate) fn distort(&self, true_g: DVec3) -> DVec3 {
+        (1.0 + self.gain) * (DMat3::IDENTITY + self.scale) * true_g + self.offset_g
+    }
+
+    /// One Gauss-Newton step of the posterior over the ten parameters
+    /// `[b_x, b_y, b_z, S_xx, S_yy, S_zz, S_xy, S_xz, S_yz, gain]`.
     fn step(&self, means: &[Pose], robust: bool) -> Self {
         let x0 = self.params();
-        let mut normal = SMatrix::<f64, 9, 9>::zeros();
+        let mut normal = SMatrix::<f64, 10, 10>::zeros();
         let mut rhs = Params::zeros();
         for pose in means {
             let corrected = self.apply(pose.accel_g);
@@ -108,11 +130,12 @@ impl AccelFit {
             normal += w * h * h.transpose();
             rhs -= w * h * residual;
         }
-        for i in 0..9 {
+        for i in 0..10 {
             let sd = match i {
                 0..3 => PRIOR_OFFSET_SD_G,
                 3..6 => PRIOR_SCALE_SD,
-                _ => PRIOR_CROSS_SD,
+                6..9 => PRIOR_CROSS_SD,
+                _ => PRIOR_GAIN_SD,
             };
             normal[(i, i)] += 1.0 / (sd * sd);
             // The prior pulls the whole estimate, not the step, to zero.
@@ -136,6 +159,7 @@ impl AccelFit {
             s.y_axis.x,
             s.z_axis.x,
             s.z_axis.y,
+            self.gain,
         ])
     }
 
@@ -148,6 +172,7 @@ impl AccelFit {
                 DVec3::new(x[7], x[8], x[5]),
             ),
             poses,
+            gain: x[9],
         }
     }
 }
@@ -166,6 +191,7 @@ fn jacobian_row(a: DVec3) -> Params {
         -4.0 * a.x * a.y,
         -4.0 * a.x * a.z,
         -4.0 * a.y * a.z,
+        -2.0 * a.length_squared(),
     ])
 }
 
@@ -323,10 +349,12 @@ mod tests {
             "{:?}",
             fit.offset_g
         );
+        // A common gain and the scale's trace change the magnitudes alike:
+        // only their product is seen, and only it matters.
+        let matrix = (1.0 + fit.gain) * (DMat3::IDENTITY + fit.scale);
         assert!(
-            (fit.scale - scale).abs_diff_eq(DMat3::ZERO, 1e-3),
-            "{:?}",
-            fit.scale
+            (matrix - DMat3::IDENTITY - scale).abs_diff_eq(DMat3::ZERO, 1e-3),
+            "{fit:?}"
         );
         for pose in readings(offset, scale, 7) {
             assert!((fit.apply(pose.accel_g).length() - 1.0).abs() < 1e-4);
@@ -344,6 +372,30 @@ mod tests {
         assert!((corrected.length() - 1.0).abs() < 0.002, "{corrected:?}");
         let tilt_deg = corrected.angle_between(m).to_degrees();
         assert!(tilt_deg < 0.01, "tilted by {tilt_deg} deg");
+    }
+
+    /// The OpenAXES forearm's case: poses on one 60 deg arc, every one
+    /// reading 4.5 % low. Read as offsets along the arc (without the gain
+    /// term: 0.038 g), it tilted the poses off the arc by up to 2.3 deg.
+    #[test]
+    fn a_gain_common_to_every_axis_tilts_no_pose_off_the_arc() {
+        let gain = -0.045;
+        let arc: Vec<Pose> = (0..12)
+            .map(|k| {
+                let t = (-30.0 + 5.0 * k as f64).to_radians();
+                Pose {
+                    accel_g: (1.0 + gain) * DVec3::new(libm::cos(t), libm::sin(t), 0.0),
+                    sd_g: 0.01,
+                }
+            })
+            .collect();
+        let fit = AccelFit::of_poses(&arc);
+        for off_arc in [DVec3::Z, DVec3::NEG_Y, DVec3::new(-0.6, 0.0, 0.8)] {
+            let measured = (1.0 + gain) * off_arc;
+            let tilt_deg = fit.apply(measured).angle_between(off_arc).to_degrees();
+            assert!(tilt_deg < 0.5, "{off_arc:?} tilted by {tilt_deg} deg");
+        }
+        assert!((fit.gain - gain).abs() < 0.01, "{fit:?}");
     }
 
     #[test]

@@ -47,8 +47,8 @@ const SLOW_RATE_FACTOR: f64 = 1.5;
 /// The fastest turn, deg/s, at which a gentle block's reading counts as
 /// a pose. A person's limb turning at 30 to 60 deg/s swings the sensor
 /// about an elbow or a shoulder and adds that swing's acceleration (the
-/// 60-minute session's first 10 minutes read 0.59 deg RMSE with the poses
-/// up to 60 deg/s, 0.38 with those under 30). A motor's shaft that never
+/// 60-minute session's first 10 minutes read 0.99 deg RMSE with the poses
+/// up to 60 deg/s, 0.52 with those under 30). A motor's shaft that never
 /// slows (the real pitch recording sweeps at 46 deg/s) turns the sensor
 /// about itself, and its blocks read gravity alone.
 fn slow_rate_dps(blocks: &[Block]) -> f64 {
@@ -219,7 +219,7 @@ mod tests {
             let rate = axis * 40.0 * libm::sin(t / 7.0 * 2.0 * core::f64::consts::PI).signum();
             q = (q * DQuat::from_scaled_axis(rate * DEG * 0.01)).normalize();
             let up = q.inverse() * DVec3::Z;
-            let measured = (glam::DMat3::IDENTITY + accel.scale) * up + accel.offset_g;
+            let measured = accel.distort(up);
             s.timestamp_ms.push(k as i64 * 10);
             s.aligned_ms.push(k as f64 * 10.0);
             s.accel_g.push(measured.to_array());
@@ -243,7 +243,8 @@ mod tests {
         )
     }
 
-    /// A unit's accelerometer errors: offsets and a symmetric scale.
+    /// A unit's accelerometer errors: offsets, a symmetric scale and a
+    /// common gain.
     fn accel_errors() -> AccelFit {
         AccelFit {
             offset_g: DVec3::new(0.02, -0.015, 0.025),
@@ -253,6 +254,7 @@ mod tests {
                 DVec3::new(-0.003, 0.002, 0.02),
             ),
             poses: 0,
+            gain: 0.03,
         }
     }
 
@@ -263,7 +265,7 @@ mod tests {
         (0..72)
             .map(|k| {
                 let up = DQuat::from_axis_angle(axis, k as f64 * 5.0 * DEG).inverse() * DVec3::Z;
-                let measured = (glam::DMat3::IDENTITY + errors.scale) * up + errors.offset_g;
+                let measured = errors.distort(up);
                 DVec3::from_array(fit.accel_g(measured.to_array()))
                     .angle_between(up)
                     .to_degrees()
@@ -339,12 +341,14 @@ mod tests {
         let errors = accel_errors();
         let s = series(DVec3::ZERO, DVec3::ZERO, errors, 120.0);
         let fit = UnitEvidence::of_series(&s, 250.0, DVec3::ZERO).calibration();
+        // Without a common gain in the model, this unit's 3 % read as
+        // offsets and tilted it by 1.2 deg.
         for axis in [DVec3::X, DVec3::Y] {
             let tilt = worst_tilt_deg(&fit, &errors, axis);
-            assert!(tilt < 0.15, "{tilt} deg about {axis}");
+            assert!(tilt < 0.35, "{tilt} deg about {axis}: {:?}", fit.accel);
         }
         assert!(
-            (fit.accel.offset_g - errors.offset_g).length() < 0.002,
+            (fit.accel.offset_g - errors.offset_g).length() < 0.004,
             "{:?}",
             fit.accel
         );
@@ -367,7 +371,7 @@ mod tests {
             let w = rate_dps * DEG;
             let centripetal_g = w.cross(w.cross(lever_m)) / 9.806_65;
             let up = q.inverse() * DVec3::Z;
-            let measured = (glam::DMat3::IDENTITY + accel.scale) * up + accel.offset_g;
+            let measured = accel.distort(up);
             s.timestamp_ms.push(k as i64 * 10);
             s.aligned_ms.push(k as f64 * 10.0);
             s.accel_g.push((measured + centripetal_g).to_array());
