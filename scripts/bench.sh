@@ -7,6 +7,9 @@
 #                               the live view's main-thread busy share with
 #                               four sensors, for each build in turns, beside
 #                               the harness's floor (goal: under 15 %)
+#   scripts/bench.sh first-load [DIST...]
+#                               each build's wasm size and first render time
+#                               with the CPU slowed 4 times, in turns
 # Figures go to standard output; docs/performance.md and docs/accuracy.md
 # quote them with the command that gave each.
 set -euo pipefail
@@ -35,6 +38,14 @@ if [ "${1:-}" = live ]; then
   [ $# -gt 0 ] || trunk build --release
   echo "== the live view's main thread, four sensors at 100 Hz (scripts/dev/profile-live.mjs)"
   node scripts/dev/profile-live.mjs "$@"
+  exit 0
+fi
+
+if [ "${1:-}" = first-load ]; then
+  shift
+  [ $# -gt 0 ] || trunk build --release
+  echo "== the first visit: wasm size and first render (scripts/dev/first-load.mjs)"
+  node scripts/dev/first-load.mjs "$@"
   exit 0
 fi
 
