@@ -3,6 +3,7 @@
 #![cfg(target_arch = "wasm32")]
 
 use jointlab::store::{Store, StoreError, SCHEMA_VERSION};
+use jointlab_protocol::SensorId;
 use jointlab_study::{
     CalibrationKind, CalibrationRecord, Chunk, Patient, Trial, TrialStatus, UnitRecord,
 };
@@ -18,8 +19,8 @@ fn trial(patient_id: u32) -> Trial {
         1.7e12,
         "demo",
     );
-    t.hand = Some("11".into());
-    t.forearm = Some("12".into());
+    t.hand = SensorId::from_number(11);
+    t.forearm = SensorId::from_number(12);
     t
 }
 
@@ -145,8 +146,8 @@ async fn older_schemas_are_migrated_not_wiped() {
     let record = CalibrationRecord {
         key: "table:11-12".into(),
         kind: CalibrationKind::Table,
-        sensor: "11".into(),
-        forearm: Some("12".into()),
+        sensor: SensorId::from_number(11).unwrap(),
+        forearm: SensorId::from_number(12),
         offset_deg: Some(-1.25),
         sensor_calibration: None,
         measured_epoch_ms: 1.0,
@@ -166,7 +167,7 @@ async fn older_schemas_are_migrated_not_wiped() {
     // Schema 4 added each sensor's unit history.
     assert!(v2.units().await.unwrap().is_empty());
     let mut unit = UnitRecord {
-        sensor: "11".into(),
+        sensor: SensorId::from_number(11).unwrap(),
         evidence: Default::default(),
         updated_epoch_ms: 1.0,
     };

@@ -3,7 +3,7 @@
 
 use crate::live::controller::LiveController;
 use crate::live::{LinkState, LiveSnapshot, SensorView};
-use jointlab_fusion::Roles;
+use jointlab_fusion::{Role, Roles};
 use jointlab_protocol::SensorId;
 use leptos::prelude::*;
 
@@ -41,7 +41,7 @@ fn SensorCard(id: SensorId, controller: LiveController) -> impl IntoView {
     let state = piece(snapshot, id, |v| v.map_or(LinkState::Offline, |v| v.state));
     let flash = piece(snapshot, id, |v| v.is_some_and(|v| v.flash));
     let role = piece(snapshot, id, |v| {
-        v.and_then(|v| v.role).unwrap_or("unassigned")
+        v.and_then(|v| v.role).map_or("unassigned", Role::as_str)
     });
     let packets = piece(snapshot, id, |v| v.map_or(0, |v| v.packets));
     let rate = piece(snapshot, id, |v| {

@@ -9,7 +9,6 @@ use super::session::{LiveSession, LiveSnapshot, UnitHistory};
 use crate::clock::now_ms;
 use crate::study::RecordingController;
 use jointlab_fusion::Roles;
-use jointlab_protocol::SensorId;
 use jointlab_study::UnitRecord;
 use leptos::prelude::*;
 use std::cell::Cell;
@@ -64,17 +63,14 @@ pub struct LiveController {
 /// measurement began, deg: nearer, sensor noise could pick the sign.
 pub const SIGN_MIN_DEG: f64 = 10.0;
 
-/// The stored records as the session takes them (a record whose sensor
-/// is not a two-digit id is skipped).
+/// The stored records as the session takes them.
 fn unit_history(records: &[UnitRecord]) -> Vec<UnitHistory> {
     records
         .iter()
-        .filter_map(|r| {
-            Some(UnitHistory {
-                id: SensorId::parse(r.sensor.as_bytes())?,
-                calibration: r.evidence.calibration(),
-                trials: r.evidence.trials,
-            })
+        .map(|r| UnitHistory {
+            id: r.sensor,
+            calibration: r.evidence.calibration(),
+            trials: r.evidence.trials,
         })
         .collect()
 }
@@ -146,13 +142,8 @@ impl LiveController {
         });
         Effect::new(move |_| {
             let (table, saved_zero) = match pair.get() {
-                Some(r) => calibrations.with(|c| {
-                    jointlab_study::CalibrationRecord::offsets_for(
-                        c,
-                        &r.hand.to_string(),
-                        &r.forearm.to_string(),
-                    )
-                }),
+                Some(r) => calibrations
+                    .with(|c| jointlab_study::CalibrationRecord::offsets_for(c, r.hand, r.forearm)),
                 None => (0.0, 0.0),
             };
             let zero = controller.zero_here_deg.get().unwrap_or(saved_zero);

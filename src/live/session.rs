@@ -12,7 +12,7 @@ use jointlab_fusion::input::StreamSample;
 use jointlab_fusion::wrist::selfcal::SelfCalibration;
 use jointlab_fusion::wrist::{self, JointModel, WristParams, WristStream};
 use jointlab_fusion::Caveats;
-use jointlab_fusion::{AngleSample, Quality, Roles};
+use jointlab_fusion::{AngleSample, Quality, Role, Roles};
 use jointlab_protocol::clock::ClockFitter;
 use jointlab_protocol::report::DongleReport;
 use jointlab_protocol::{
@@ -64,8 +64,8 @@ impl LinkState {
 #[derive(Clone, Debug, PartialEq)]
 pub struct SensorView {
     pub id: SensorId,
-    /// `hand`, `forearm`, or `None` (not in the pair).
-    pub role: Option<&'static str>,
+    /// Where it is worn (`None`: not in the pair).
+    pub role: Option<Role>,
     pub state: LinkState,
     pub packets: u64,
     pub rate_hz: f64,
@@ -133,7 +133,8 @@ impl LiveSnapshot {
     pub fn signal_lost(&self) -> Option<String> {
         self.latest?;
         let roles = self.roles?;
-        let lost: Vec<String> = [("hand", roles.hand), ("forearm", roles.forearm)]
+        let lost: Vec<String> = roles
+            .pairs()
             .into_iter()
             .filter_map(|(role, id)| match self.sensor(id) {
                 Some(s) if s.state == LinkState::Online => None,
@@ -430,19 +431,11 @@ impl LiveSession {
                     t.flash = !t.flash;
                     t.packets_at_last_snapshot = stats.packets;
                 }
-                let role = roles.and_then(|r| {
-                    if r.hand == t.id {
-                        Some("hand")
-                    } else if r.forearm == t.id {
-                        Some("forearm")
-                    } else {
-                        None
-                    }
-                });
+                let role = roles.and_then(|r| r.role_of(t.id));
                 let own_angle_deg = match role {
-                    Some("hand") => stream.hand.latest().map(|e| e.about_y_deg()),
-                    Some("forearm") => stream.forearm.latest().map(|e| e.about_y_deg()),
-                    _ => None,
+                    Some(Role::Hand) => stream.hand.latest().map(|e| e.about_y_deg()),
+                    Some(Role::Forearm) => stream.forearm.latest().map(|e| e.about_y_deg()),
+                    None => None,
                 };
                 SensorView {
                     id: t.id,
@@ -602,7 +595,7 @@ mod tests {
             })
         );
         assert!(snap.sensors.iter().all(|s| s.state == LinkState::Online));
-        assert_eq!(snap.sensor(id(11)).unwrap().role, Some("hand"));
+        assert_eq!(snap.sensor(id(11)).unwrap().role, Some(Role::Hand));
         let corrupted: u64 = sim.link_counts().iter().map(|(_, c)| c.corrupted).sum();
         assert_eq!(
             snap.malformed.total(),
@@ -789,7 +782,7 @@ mod tests {
             forearm: id(11),
         }));
         let snap = session.snapshot(0.0);
-        assert_eq!(snap.sensor(id(21)).unwrap().role, Some("hand"));
+        assert_eq!(snap.sensor(id(21)).unwrap().role, Some(Role::Hand));
         assert_eq!(snap.sensor(id(12)).unwrap().role, None);
     }
 

@@ -70,13 +70,13 @@ fn compute(
             Ok(guided::sensor_record(sensor, &c, now))
         }
         CalibrationKind::Table | CalibrationKind::Zero => {
-            let (hand, forearm) = (roles.hand.to_string(), roles.forearm.to_string());
+            let (hand, forearm) = (roles.hand, roles.forearm);
             let mut input = TwoSensorInput::from_recording(&recording, roles);
-            guided::apply_six_face(stored, &mut input, &hand, &forearm)?;
-            let table = guided::stored_table_offset(stored, &hand, &forearm);
+            guided::apply_six_face(stored, &mut input, hand, forearm)?;
+            let table = guided::stored_table_offset(stored, hand, forearm);
             // Measured in the sign the live view shows (the user's "this is flexion").
             let offset = guided::pair_offset(kind, &input, table, flexion_reversed)?;
-            Ok(guided::pair_record(kind, &hand, &forearm, offset, now))
+            Ok(guided::pair_record(kind, hand, forearm, offset, now))
         }
     }
 }
@@ -91,7 +91,7 @@ fn describe(r: &CalibrationRecord) -> String {
             ),
             Err(e) => e,
         },
-        (_, Some(offset), _) => format!("hand {} / forearm {}: {offset:.2} deg", r.sensor, r.forearm.clone().unwrap_or_default()),
+        (_, Some(offset), _) => format!("hand {} / forearm {}: {offset:.2} deg", r.sensor, r.forearm.map(|f| f.to_string()).unwrap_or_default()),
         _ => String::new(),
     }
 }
@@ -301,11 +301,11 @@ pub fn CalibratePage() -> impl IntoView {
 #[component]
 fn UnitHistories() -> impl IntoView {
     let study = expect_context::<StudyState>();
-    let forget = move |sensor: String| {
+    let forget = move |sensor: SensorId| {
         let Some(store) = study.store() else { return };
         leptos::task::spawn_local(async move {
             let result = async {
-                store.delete_unit(&sensor).await?;
+                store.delete_unit(sensor).await?;
                 store.units().await
             }
             .await;
@@ -324,7 +324,7 @@ fn UnitHistories() -> impl IntoView {
         <h3>"Self-calibration histories"</h3>
         <ul data-testid="unit-history-list">
             {move || study.units.get().into_iter().map(|r| {
-                let sensor = r.sensor.clone();
+                let sensor = r.sensor;
                 let trials = r.evidence.trials;
                 view! {
                     <li>
@@ -335,7 +335,7 @@ fn UnitHistories() -> impl IntoView {
                             local_time(r.updated_epoch_ms)
                         )}
                         " "
-                        <button type="button" class="small" data-testid=format!("unit-forget-{}", r.sensor) on:click=move |_| forget(sensor.clone())>"Forget"</button>
+                        <button type="button" class="small" data-testid=format!("unit-forget-{}", r.sensor) on:click=move |_| forget(sensor)>"Forget"</button>
                     </li>
                 }
             }).collect_view()}

@@ -9,6 +9,7 @@ use indexed_db_futures::database::Database;
 use indexed_db_futures::prelude::*;
 use indexed_db_futures::transaction::TransactionMode;
 use indexed_db_futures::KeyRange;
+use jointlab_protocol::SensorId;
 use jointlab_study::{CalibrationRecord, Chunk, Patient, Study, Trial, TrialStatus, UnitRecord};
 use std::fmt;
 
@@ -411,13 +412,16 @@ impl Store {
     }
 
     /// Forgets a sensor's history (a unit replaced under the same id).
-    pub async fn delete_unit(&self, sensor: &str) -> Result<()> {
+    pub async fn delete_unit(&self, sensor: SensorId) -> Result<()> {
         let tx = self
             .db
             .transaction(UNITS)
             .with_mode(TransactionMode::Readwrite)
             .build()?;
-        tx.object_store(UNITS)?.delete(sensor).primitive()?.await?;
+        tx.object_store(UNITS)?
+            .delete(sensor.to_string())
+            .primitive()?
+            .await?;
         tx.commit().await?;
         Ok(())
     }

@@ -7,8 +7,8 @@ use super::{epoch_ms, StudyState};
 use crate::clock::now_ms;
 use crate::store::Store;
 use jointlab_fusion::Roles;
-use jointlab_protocol::recording::Recording;
 use jointlab_protocol::recording::Row;
+use jointlab_protocol::recording::{key, Recording};
 use jointlab_protocol::Packet;
 use jointlab_study::analysis::repetitions::{RepetitionCounter, RepetitionParams};
 use jointlab_study::recorder::{PendingChunk, TrialRecorder};
@@ -237,35 +237,31 @@ impl RecordingController {
             now,
             &request.source,
         );
-        trial.hand = request.roles.map(|r| r.hand.to_string());
-        trial.forearm = request.roles.map(|r| r.forearm.to_string());
+        trial.hand = request.roles.map(|r| r.hand);
+        trial.forearm = request.roles.map(|r| r.forearm);
         trial.notes = self.notes.get_untracked();
         trial.side = request.side;
         let controller = *self;
         leptos::task::spawn_local(async move {
             // The stored calibrations of this pair travel in the trial's metadata.
-            if let (Some(hand), Some(forearm), Ok(records)) = (
-                trial.hand.clone(),
-                trial.forearm.clone(),
-                store.calibrations().await,
-            ) {
-                trial.metadata = CalibrationRecord::metadata_for(&records, &hand, &forearm);
+            if let (Some(hand), Some(forearm), Ok(records)) =
+                (trial.hand, trial.forearm, store.calibrations().await)
+            {
+                trial.metadata = CalibrationRecord::metadata_for(&records, hand, forearm);
             }
             if let Some(reversed) = request.flexion_reversed {
-                trial
-                    .metadata
-                    .retain(|(k, _)| k != process::FLEXION_SIGN_KEY);
+                trial.metadata.retain(|(k, _)| k != key::FLEXION_SIGN);
                 trial.metadata.push((
-                    process::FLEXION_SIGN_KEY.into(),
+                    key::FLEXION_SIGN.into(),
                     process::flexion_sign_value(reversed).into(),
                 ));
                 trial.metadata.sort();
             }
             if let Some(zero) = request.zero_offset_deg.filter(|z| z.is_finite()) {
-                trial.metadata.retain(|(k, _)| k != "zero_offset_deg");
+                trial.metadata.retain(|(k, _)| k != key::ZERO_OFFSET_DEG);
                 trial
                     .metadata
-                    .push(("zero_offset_deg".into(), format!("{zero:.4}")));
+                    .push((key::ZERO_OFFSET_DEG.into(), format!("{zero:.4}")));
                 trial.metadata.sort();
             }
             match store.add_trial(&trial).await {

@@ -9,6 +9,7 @@ use anyhow::{anyhow, Result};
 use jointlab_fusion::wrist::axes::AxisParams;
 use jointlab_fusion::wrist::{self, AxisSearch, WristParams};
 use jointlab_fusion::{Roles, TwoSensorInput};
+use jointlab_protocol::recording::key;
 use jointlab_protocol::SensorId;
 use jointlab_study::{guided, CalibrationKind};
 use std::path::PathBuf;
@@ -134,9 +135,9 @@ pub fn run(args: &Args) -> Result<()> {
             let offset = guided::pair_offset(kind, &input, table, from_file.flexion_reversed)
                 .map_err(|e| anyhow!("{shown}: {e}"))?;
             let key = if matches!(args.kind, Kind::Table) {
-                "table_offset_deg"
+                key::TABLE_OFFSET_DEG
             } else {
-                "zero_offset_deg"
+                key::ZERO_OFFSET_DEG
             };
             println!(
                 "hand {} / forearm {}: {offset:.4} deg",

@@ -9,6 +9,29 @@ use core::fmt;
 use jointlab_protocol::recording::Recording;
 use jointlab_protocol::{ClockFit, Scale, SensorId, StreamTracker};
 
+/// Where a sensor of the pair is worn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Role {
+    Hand,
+    Forearm,
+}
+
+impl Role {
+    /// The word the formats and the messages use: `hand`, `forearm`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Role::Hand => "hand",
+            Role::Forearm => "forearm",
+        }
+    }
+}
+
+impl fmt::Display for Role {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// Which sensor is on the hand and which on the forearm.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Roles {
@@ -24,7 +47,7 @@ pub enum InputError {
     /// More than two sensors and no roles given.
     AmbiguousRoles { found: Vec<SensorId> },
     /// A role names a sensor with no data in the recording.
-    NoDataFor { role: &'static str, id: SensorId },
+    NoDataFor { role: Role, id: SensorId },
     /// Hand and forearm are the same sensor.
     SameSensor(SensorId),
 }
@@ -89,12 +112,24 @@ impl Roles {
         if roles.hand == roles.forearm {
             return Err(InputError::SameSensor(roles.hand));
         }
-        for (role, id) in [("hand", roles.hand), ("forearm", roles.forearm)] {
+        for (role, id) in roles.pairs() {
             if !found.contains(&id) {
                 return Err(InputError::NoDataFor { role, id });
             }
         }
         Ok(roles)
+    }
+
+    /// Each role with its sensor, the hand first.
+    pub fn pairs(&self) -> [(Role, SensorId); 2] {
+        [(Role::Hand, self.hand), (Role::Forearm, self.forearm)]
+    }
+
+    /// The role of sensor `id` (`None`: not in the pair).
+    pub fn role_of(&self, id: SensorId) -> Option<Role> {
+        self.pairs()
+            .into_iter()
+            .find_map(|(role, of)| (of == id).then_some(role))
     }
 }
 

@@ -29,6 +29,6 @@ pub mod thesis;
 pub mod vqf;
 pub mod wrist;
 
-pub use input::{Roles, SensorSeries, TwoSensorInput};
+pub use input::{Role, Roles, SensorSeries, TwoSensorInput};
 pub use method::{Calibration, Method};
 pub use output::{AngleSample, AngleSeries, Caveat, Caveats, Quality};

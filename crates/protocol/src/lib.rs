@@ -12,7 +12,7 @@
 //! | [`report`] | the counter line of the project's own dongle (received, corrupted, dropped) |
 //! | [`stream`] | [`StreamTracker`]: timestamp unwrap, loss, bursts, duplicates, rate, jitter |
 //! | [`clock`] | [`ClockFit`]: one sensor's clock mapped onto the host's time base |
-//! | [`recording`] | the Recording CSV of `docs/formats.md`, reader and writer |
+//! | [`recording`] | the Recording CSV of `docs/formats.md`, reader and writer; its metadata keys ([`recording::key`]) |
 //! | [`summary`] | per-sensor statistics of a whole recording |
 //!
 //! Features: with none, `no_std` and no allocator, the part the firmware

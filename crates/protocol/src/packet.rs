@@ -49,6 +49,32 @@ impl fmt::Display for SensorId {
     }
 }
 
+/// As its two digits, `"11"`: the form the app's records have always stored.
+#[cfg(feature = "serde")]
+impl serde::Serialize for SensorId {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_str(self)
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for SensorId {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct TwoDigits;
+        impl serde::de::Visitor<'_> for TwoDigits {
+            type Value = SensorId;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a two-digit sensor id such as \"11\"")
+            }
+            fn visit_str<E: serde::de::Error>(self, text: &str) -> Result<SensorId, E> {
+                SensorId::parse(text.as_bytes())
+                    .ok_or_else(|| E::invalid_value(serde::de::Unexpected::Str(text), &self))
+            }
+        }
+        deserializer.deserialize_str(TwoDigits)
+    }
+}
+
 /// The battery byte of a v2 line or radio packet when the firmware cannot
 /// measure its battery.
 pub const BATTERY_UNKNOWN: u8 = 255;

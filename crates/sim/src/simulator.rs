@@ -14,7 +14,7 @@ use crate::link::{Fate, Link, LinkCounts, SerialHop};
 use crate::rng::SimRng;
 use crate::scenario::{Scenario, SensorSetup, Setup};
 use crate::truth::{decompose, Unwrapper};
-use jointlab_protocol::recording::{Metadata, Recording, Row};
+use jointlab_protocol::recording::{key, Metadata, Recording, Row};
 use jointlab_protocol::{format_v1, Packet, SensorId};
 use std::collections::VecDeque;
 use std::fmt::Write as _;
@@ -179,12 +179,12 @@ impl Simulator {
         lines.extend(self.pending.drain(..));
         let mut metadata = Metadata::default();
         let s = self.setup.sensors[0].imu.scale;
-        metadata.set("acc_lsb_per_g", s.acc_lsb_per_g);
-        metadata.set("gyro_lsb_per_dps", s.gyro_lsb_per_dps);
-        metadata.set("mag_ut_per_lsb", s.mag_ut_per_lsb);
-        metadata.set("hand", self.setup.sensors[0].id);
-        metadata.set("forearm", self.setup.sensors[1].id);
-        metadata.set("source", format!("jointlab-sim {}", self.setup.name));
+        metadata.set(key::ACC_LSB_PER_G, s.acc_lsb_per_g);
+        metadata.set(key::GYRO_LSB_PER_DPS, s.gyro_lsb_per_dps);
+        metadata.set(key::MAG_UT_PER_LSB, s.mag_ut_per_lsb);
+        metadata.set(key::HAND, self.setup.sensors[0].id);
+        metadata.set(key::FOREARM, self.setup.sensors[1].id);
+        metadata.set(key::SOURCE, format!("jointlab-sim {}", self.setup.name));
         let mut csv = String::new();
         for (k, v) in &metadata.entries {
             let _ = writeln!(csv, "# {k}={v}");

@@ -4,7 +4,7 @@
 
 use crate::model::{one_line, Chunk, Gap, Trial};
 use jointlab_protocol::recording::{
-    has_status_columns, Metadata, Recording, RecordingError, HEADER, HEADER_WITH_STATUS,
+    has_status_columns, key, Metadata, Recording, RecordingError, HEADER, HEADER_WITH_STATUS,
 };
 use std::fmt::Write;
 
@@ -52,20 +52,20 @@ impl std::fmt::Display for AssembleError {
 /// needs, nothing that could name or date anyone. An identifying export
 /// carries every key the trial holds.
 pub const DEIDENTIFIED_KEYS: [&str; 7] = [
-    "acc_lsb_per_g",
-    "gyro_lsb_per_dps",
-    "mag_ut_per_lsb",
-    "table_offset_deg",
-    "zero_offset_deg",
-    crate::process::FLEXION_SIGN_KEY,
-    crate::selection::SELECTION_KEY,
+    key::ACC_LSB_PER_G,
+    key::GYRO_LSB_PER_DPS,
+    key::MAG_UT_PER_LSB,
+    key::TABLE_OFFSET_DEG,
+    key::ZERO_OFFSET_DEG,
+    key::FLEXION_SIGN,
+    key::SELECTION_S,
 ];
 
 /// Whether a de-identified export may carry the trial's own `key`.
 fn deidentified_key(key: &str) -> bool {
     DEIDENTIFIED_KEYS.contains(&key)
         || key
-            .strip_prefix("calibration_")
+            .strip_prefix(key::CALIBRATION_PREFIX)
             .is_some_and(|id| jointlab_protocol::SensorId::parse(id.as_bytes()).is_some())
 }
 
@@ -82,32 +82,32 @@ pub fn metadata(
     let mut m = processing_metadata(trial);
     if !disclosure.identifying {
         m.entries
-            .retain(|(k, _)| matches!(k.as_str(), "hand" | "forearm") || deidentified_key(k));
+            .retain(|(k, _)| matches!(k.as_str(), key::HAND | key::FOREARM) || deidentified_key(k));
     }
-    m.set("patient", one_line(patient_code));
-    m.set("trial_type", one_line(&trial.trial_type));
-    m.set("status", trial.status.label());
+    m.set(key::PATIENT, one_line(patient_code));
+    m.set(key::TRIAL_TYPE, one_line(&trial.trial_type));
+    m.set(key::STATUS, trial.status.label());
     if let Some(side) = trial.side {
-        m.set(crate::process::SIDE_KEY, side.label());
+        m.set(key::SIDE, side.label());
     }
     if trial.was_interrupted {
-        m.set("interrupted", "true");
+        m.set(key::INTERRUPTED, "true");
     }
     if !trial.gaps.is_empty() {
-        m.set("gaps", gaps_value(&trial.gaps));
+        m.set(key::GAPS, gaps_value(&trial.gaps));
     }
     if disclosure.identifying {
         if !trial.notes.trim().is_empty() {
-            m.set("notes", one_line(&trial.notes));
+            m.set(key::NOTES, one_line(&trial.notes));
         }
         if let Some(name) = &identity.name {
-            m.set("patient_name", one_line(name));
+            m.set(key::PATIENT_NAME, one_line(name));
         }
         if let Some(date) = &identity.birth_date {
-            m.set("birth_date", date);
+            m.set(key::BIRTH_DATE, date);
         }
         if let Some(at) = &identity.started_at {
-            m.set("started_at", at);
+            m.set(key::STARTED_AT, at);
         }
     }
     m
@@ -121,10 +121,10 @@ fn processing_metadata(trial: &Trial) -> Metadata {
         m.set(key, value);
     }
     if let Some(hand) = &trial.hand {
-        m.set("hand", hand);
+        m.set(key::HAND, hand);
     }
     if let Some(forearm) = &trial.forearm {
-        m.set("forearm", forearm);
+        m.set(key::FOREARM, forearm);
     }
     m
 }

@@ -53,8 +53,8 @@ pub fn pair_offset(
 pub fn apply_six_face(
     records: &[CalibrationRecord],
     input: &mut TwoSensorInput,
-    hand: &str,
-    forearm: &str,
+    hand: SensorId,
+    forearm: SensorId,
 ) -> Result<(), String> {
     for (id, series) in [(hand, &mut input.hand), (forearm, &mut input.forearm)] {
         if let Some(c) = records
@@ -76,9 +76,9 @@ pub fn sensor_record(
 ) -> CalibrationRecord {
     let kind = CalibrationKind::SixFace;
     CalibrationRecord {
-        key: CalibrationRecord::key_for(kind, &sensor.to_string(), None),
+        key: CalibrationRecord::key_for(kind, sensor, None),
         kind,
-        sensor: sensor.to_string(),
+        sensor,
         forearm: None,
         offset_deg: None,
         sensor_calibration: Some(format_sensor(c)),
@@ -89,16 +89,16 @@ pub fn sensor_record(
 /// The stored record of a pair's table or zero offset.
 pub fn pair_record(
     kind: CalibrationKind,
-    hand: &str,
-    forearm: &str,
+    hand: SensorId,
+    forearm: SensorId,
     offset_deg: f64,
     measured_epoch_ms: f64,
 ) -> CalibrationRecord {
     CalibrationRecord {
         key: CalibrationRecord::key_for(kind, hand, Some(forearm)),
         kind,
-        sensor: hand.into(),
-        forearm: Some(forearm.into()),
+        sensor: hand,
+        forearm: Some(forearm),
         offset_deg: Some(offset_deg),
         sensor_calibration: None,
         measured_epoch_ms,
@@ -106,13 +106,15 @@ pub fn pair_record(
 }
 
 /// The pair's stored table offset, deg (0 when none is stored).
-pub fn stored_table_offset(records: &[CalibrationRecord], hand: &str, forearm: &str) -> f64 {
+pub fn stored_table_offset(
+    records: &[CalibrationRecord],
+    hand: SensorId,
+    forearm: SensorId,
+) -> f64 {
     records
         .iter()
         .find(|r| {
-            r.kind == CalibrationKind::Table
-                && r.sensor == hand
-                && r.forearm.as_deref() == Some(forearm)
+            r.kind == CalibrationKind::Table && r.sensor == hand && r.forearm == Some(forearm)
         })
         .and_then(|r| r.offset_deg)
         .unwrap_or(0.0)
@@ -123,6 +125,10 @@ mod tests {
     use super::*;
     use jointlab_fusion::Roles;
     use jointlab_sim::{Scenario, Simulator};
+
+    fn id(number: u8) -> SensorId {
+        SensorId::from_number(number).unwrap()
+    }
 
     #[test]
     fn zero_is_measured_after_the_table_offset_and_both_in_the_users_sign() {
@@ -147,8 +153,8 @@ mod tests {
             "{reversed} against {table}"
         );
         assert!(pair_offset(CalibrationKind::SixFace, &input, 0.0, None).is_err());
-        let record = pair_record(CalibrationKind::Table, "11", "12", table, 1.0);
+        let record = pair_record(CalibrationKind::Table, id(11), id(12), table, 1.0);
         assert_eq!(record.key, "table:11-12");
-        assert_eq!(stored_table_offset(&[record], "11", "12"), table);
+        assert_eq!(stored_table_offset(&[record], id(11), id(12)), table);
     }
 }

@@ -6,6 +6,8 @@
 
 pub use crate::rom::{DeviationRange, DeviationReading, RadialUlnar, RangeOfMotion};
 use crate::trial_protocol::TrialProtocol;
+use jointlab_protocol::recording::key;
+use jointlab_protocol::SensorId;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -411,11 +413,11 @@ pub struct Trial {
     /// be changed before recording and edited afterwards.
     #[serde(default)]
     pub side: Option<WristSide>,
-    /// Roles as two-digit ids.
+    /// The roles' sensors (stored as their two digits, `"11"`).
     #[serde(default)]
-    pub hand: Option<String>,
+    pub hand: Option<SensorId>,
     #[serde(default)]
-    pub forearm: Option<String>,
+    pub forearm: Option<SensorId>,
     #[serde(default)]
     pub markers: Vec<Marker>,
     #[serde(default)]
@@ -530,11 +532,11 @@ pub struct CalibrationRecord {
     /// `six-face:11`, `table:11-12`, `zero:11-12`.
     pub key: String,
     pub kind: CalibrationKind,
-    /// The sensor (six-face) or the hand sensor (pair), two digits.
-    pub sensor: String,
+    /// The sensor (six-face) or the hand sensor (pair).
+    pub sensor: SensorId,
     /// The forearm sensor of a pair.
     #[serde(default)]
-    pub forearm: Option<String>,
+    pub forearm: Option<SensorId>,
     /// Table and zero: the offset, deg.
     #[serde(default)]
     pub offset_deg: Option<f64>,
@@ -545,7 +547,7 @@ pub struct CalibrationRecord {
 }
 
 impl CalibrationRecord {
-    pub fn key_for(kind: CalibrationKind, sensor: &str, forearm: Option<&str>) -> String {
+    pub fn key_for(kind: CalibrationKind, sensor: SensorId, forearm: Option<SensorId>) -> String {
         match (kind, forearm) {
             (CalibrationKind::SixFace, _) | (_, None) => format!("{}:{sensor}", kind.label()),
             (_, Some(f)) => format!("{}:{sensor}-{f}", kind.label()),
@@ -555,14 +557,18 @@ impl CalibrationRecord {
     /// The metadata entries that apply `records` to a trial of `hand` and `forearm`.
     /// The pair's saved table and zero offsets, deg (0 where none is saved):
     /// what a trial of the pair applies, and so the live view too.
-    pub fn offsets_for(records: &[CalibrationRecord], hand: &str, forearm: &str) -> (f64, f64) {
+    pub fn offsets_for(
+        records: &[CalibrationRecord],
+        hand: SensorId,
+        forearm: SensorId,
+    ) -> (f64, f64) {
         let mut table = 0.0;
         let mut zero = 0.0;
         for (key, value) in Self::metadata_for(records, hand, forearm) {
             let v: f64 = value.parse().unwrap_or(0.0);
             match key.as_str() {
-                "table_offset_deg" => table = v,
-                "zero_offset_deg" => zero = v,
+                key::TABLE_OFFSET_DEG => table = v,
+                key::ZERO_OFFSET_DEG => zero = v,
                 _ => {}
             }
         }
@@ -571,27 +577,30 @@ impl CalibrationRecord {
 
     pub fn metadata_for(
         records: &[CalibrationRecord],
-        hand: &str,
-        forearm: &str,
+        hand: SensorId,
+        forearm: SensorId,
     ) -> Vec<(String, String)> {
         let mut out = Vec::new();
         for r in records {
             match r.kind {
                 CalibrationKind::SixFace if r.sensor == hand || r.sensor == forearm => {
                     if let Some(value) = &r.sensor_calibration {
-                        out.push((format!("calibration_{}", r.sensor), value.clone()));
+                        out.push((
+                            format!("{}{}", key::CALIBRATION_PREFIX, r.sensor),
+                            value.clone(),
+                        ));
                     }
                 }
                 CalibrationKind::Table | CalibrationKind::Zero
-                    if r.sensor == hand && r.forearm.as_deref() == Some(forearm) =>
+                    if r.sensor == hand && r.forearm == Some(forearm) =>
                 {
-                    let key = if r.kind == CalibrationKind::Table {
-                        "table_offset_deg"
+                    let name = if r.kind == CalibrationKind::Table {
+                        key::TABLE_OFFSET_DEG
                     } else {
-                        "zero_offset_deg"
+                        key::ZERO_OFFSET_DEG
                     };
                     if let Some(offset) = r.offset_deg {
-                        out.push((key.into(), format!("{offset:.4}")));
+                        out.push((name.into(), format!("{offset:.4}")));
                     }
                 }
                 _ => {}
@@ -651,27 +660,28 @@ mod tests {
 
     #[test]
     fn calibrations_apply_to_their_own_sensors_and_pair_only() {
-        let six = |sensor: &str| CalibrationRecord {
+        let id = |number| SensorId::from_number(number).unwrap();
+        let six = |sensor: SensorId| CalibrationRecord {
             key: CalibrationRecord::key_for(CalibrationKind::SixFace, sensor, None),
             kind: CalibrationKind::SixFace,
-            sensor: sensor.into(),
+            sensor,
             forearm: None,
             offset_deg: None,
             sensor_calibration: Some(format!("cal-{sensor}")),
             measured_epoch_ms: 0.0,
         };
         let table = CalibrationRecord {
-            key: CalibrationRecord::key_for(CalibrationKind::Table, "11", Some("12")),
+            key: CalibrationRecord::key_for(CalibrationKind::Table, id(11), Some(id(12))),
             kind: CalibrationKind::Table,
-            sensor: "11".into(),
-            forearm: Some("12".into()),
+            sensor: id(11),
+            forearm: Some(id(12)),
             offset_deg: Some(-1.5),
             sensor_calibration: None,
             measured_epoch_ms: 0.0,
         };
         assert_eq!(table.key, "table:11-12");
-        let records = [six("11"), six("13"), table];
-        let m = CalibrationRecord::metadata_for(&records, "11", "12");
+        let records = [six(id(11)), six(id(13)), table];
+        let m = CalibrationRecord::metadata_for(&records, id(11), id(12));
         assert_eq!(
             m,
             [
@@ -680,7 +690,7 @@ mod tests {
             ]
         );
         assert!(
-            CalibrationRecord::metadata_for(&records, "12", "11")
+            CalibrationRecord::metadata_for(&records, id(12), id(11))
                 .iter()
                 .all(|(k, _)| k != "table_offset_deg"),
             "the pair is ordered"
@@ -694,6 +704,27 @@ mod tests {
         assert_eq!(patient.study_id, None);
         assert_eq!(patient.code, "CP-03");
     }
+
+    #[test]
+    fn sensor_ids_are_stored_as_their_two_digits_as_they_always_were() {
+        let record = r#"{"key":"table:11-12","kind":"Table","sensor":"11","forearm":"12","offset_deg":-1.5,"measured_epoch_ms":0.0}"#;
+        let read: CalibrationRecord = serde_json::from_str(record).unwrap();
+        assert_eq!(
+            (read.sensor, read.forearm),
+            (
+                SensorId::from_number(11).unwrap(),
+                SensorId::from_number(12)
+            )
+        );
+        let written = serde_json::to_string(&read).unwrap();
+        assert!(
+            written.contains(r#""sensor":"11","forearm":"12""#),
+            "{written}"
+        );
+        let bad = record.replace(r#""sensor":"11""#, r#""sensor":"1""#);
+        let error = serde_json::from_str::<CalibrationRecord>(&bad).unwrap_err();
+        assert!(error.to_string().contains("two-digit sensor id"), "{error}");
+    }
 }
 
 /// What a sensor's recorded trials have shown of its unit's errors (its
@@ -702,8 +733,8 @@ mod tests {
 /// finished trial adds to it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct UnitRecord {
-    /// The sensor, two digits (the key).
-    pub sensor: String,
+    /// The sensor (the key: its two digits).
+    pub sensor: SensorId,
     pub evidence: jointlab_fusion::wrist::UnitEvidence,
     pub updated_epoch_ms: f64,
 }

@@ -10,12 +10,12 @@
 use crate::model::{RangeOfMotion, Trial, WristSide};
 use jointlab_fusion::calibration::SensorCalibration;
 use jointlab_fusion::{AngleSeries, Calibration, Method, Roles, TwoSensorInput};
-use jointlab_protocol::recording::{shortened, Metadata, Recording};
+use jointlab_protocol::recording::{key, shortened, Metadata, Recording};
 use jointlab_protocol::SensorId;
 
 /// The metadata key of a sensor's six-face calibration.
 pub fn sensor_key(id: SensorId) -> String {
-    format!("calibration_{id}")
+    format!("{}{id}", key::CALIBRATION_PREFIX)
 }
 
 /// A sensor calibration as its metadata value (nine numbers, `;`-separated).
@@ -84,26 +84,23 @@ pub fn pair_calibration(metadata: &Metadata) -> Result<Calibration, String> {
         })
     };
     Ok(Calibration {
-        table_offset_deg: number("table_offset_deg")?,
-        zero_offset_deg: number("zero_offset_deg")?,
+        table_offset_deg: number(key::TABLE_OFFSET_DEG)?,
+        zero_offset_deg: number(key::ZERO_OFFSET_DEG)?,
         flexion_reversed: flexion_sign(metadata)?,
     })
 }
-
-/// The metadata key of the user's "this is flexion": `+1` when the
-/// method's flexion runs the right way, `-1` when it runs the other way.
-pub const FLEXION_SIGN_KEY: &str = "flexion_sign";
 
 /// The `flexion_sign=` metadata as [`Calibration::flexion_reversed`];
 /// any value but `+1`, `1` or `-1` is refused, with the key.
 pub fn flexion_sign(metadata: &Metadata) -> Result<Option<bool>, String> {
     metadata
-        .get(FLEXION_SIGN_KEY)
+        .get(key::FLEXION_SIGN)
         .map_or(Ok(None), |v| match v.trim() {
             "+1" | "1" => Ok(Some(false)),
             "-1" => Ok(Some(true)),
             _ => Err(format!(
-                "metadata {FLEXION_SIGN_KEY}={:?} is not +1 or -1 (which way flexion runs)",
+                "metadata {}={:?} is not +1 or -1 (which way flexion runs)",
+                key::FLEXION_SIGN,
                 shortened(v)
             )),
         })
@@ -118,18 +115,16 @@ pub fn flexion_sign_value(reversed: bool) -> &'static str {
     }
 }
 
-/// The metadata key of the wrist measured: `left` or `right`.
-pub const SIDE_KEY: &str = "side";
-
 /// The wrist a recording measured (its `side=` metadata), `None` where
 /// it does not say; any other value is refused, with the key.
 pub fn wrist_side(metadata: &Metadata) -> Result<Option<WristSide>, String> {
-    metadata.get(SIDE_KEY).map_or(Ok(None), |v| {
+    metadata.get(key::SIDE).map_or(Ok(None), |v| {
         WristSide::from_label(v.trim().to_ascii_lowercase().as_str())
             .map(Some)
             .ok_or_else(|| {
                 format!(
-                    "metadata {SIDE_KEY}={:?} is not left or right (the wrist measured)",
+                    "metadata {}={:?} is not left or right (the wrist measured)",
+                    key::SIDE,
                     shortened(v)
                 )
             })
@@ -143,7 +138,7 @@ pub fn check_calibrations(metadata: &Metadata) -> Result<(), String> {
     pair_calibration(metadata)?;
     crate::selection::Selection::of(metadata)?;
     for (key, value) in &metadata.entries {
-        if key.starts_with("calibration_") {
+        if key.starts_with(key::CALIBRATION_PREFIX) {
             parse_sensor(value).map_err(|e| format!("metadata {key}: {e}"))?;
         }
     }
@@ -193,8 +188,7 @@ fn timed_in_order(recording: &Recording, roles: Roles) -> Result<(), String> {
 /// The roles of a trial: its own `hand`/`forearm`, else the recording's
 /// metadata, else the lower of exactly two ids is the hand.
 pub fn roles(trial: &Trial, recording: &Recording) -> Result<Roles, String> {
-    let id = |text: &Option<String>| text.as_deref().and_then(|t| SensorId::parse(t.as_bytes()));
-    Roles::resolve(recording, id(&trial.hand), id(&trial.forearm)).map_err(|e| e.to_string())
+    Roles::resolve(recording, trial.hand, trial.forearm).map_err(|e| e.to_string())
 }
 
 /// The flexion and deviation of a trial by `method`, calibrations applied.
@@ -244,7 +238,7 @@ mod tests {
             m.set("table_offset_deg", value);
             assert!(pair_calibration(&m).is_err(), "table_offset_deg={value}");
             let mut m = Metadata::default();
-            m.set(FLEXION_SIGN_KEY, value);
+            m.set(key::FLEXION_SIGN, value);
             assert!(pair_calibration(&m).is_err(), "flexion_sign={value}");
         }
         let mut m = Metadata::default();

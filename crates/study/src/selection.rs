@@ -9,10 +9,7 @@
 //! angles' time axis (from the first hand sample).
 
 use jointlab_fusion::AngleSeries;
-use jointlab_protocol::recording::{shortened, Metadata};
-
-/// The metadata key of a trial's selection.
-pub const SELECTION_KEY: &str = "selection_s";
+use jointlab_protocol::recording::{key, shortened, Metadata};
 
 /// The shortest selection, s: a part shorter than this holds no movement.
 pub const MIN_SELECTION_S: f64 = 0.5;
@@ -48,12 +45,13 @@ impl Selection {
     /// The trial's `selection_s=` metadata; `None` where it has none, an
     /// error naming the key where the value is not a selection.
     pub fn of(metadata: &Metadata) -> Result<Option<Selection>, String> {
-        let Some(value) = metadata.get(SELECTION_KEY) else {
+        let Some(value) = metadata.get(key::SELECTION_S) else {
             return Ok(None);
         };
         let bad = |why: String| {
             format!(
-                "metadata {SELECTION_KEY}={:?} is not FROM;TO in seconds: {why}",
+                "metadata {}={:?} is not FROM;TO in seconds: {why}",
+                key::SELECTION_S,
                 shortened(value)
             )
         };
@@ -125,7 +123,7 @@ impl crate::model::Trial {
     /// value is not one (every path that stores one checks it first).
     pub fn selection(&self) -> Option<Selection> {
         let mut m = Metadata::default();
-        for (k, v) in self.metadata.iter().filter(|(k, _)| k == SELECTION_KEY) {
+        for (k, v) in self.metadata.iter().filter(|(k, _)| k == key::SELECTION_S) {
             m.set(k, v);
         }
         Selection::of(&m).ok().flatten()
@@ -134,9 +132,9 @@ impl crate::model::Trial {
     /// Stores `selection` (`None`: the whole trial counts) in the trial's
     /// metadata; the range of motion is the caller's to recompute.
     pub fn set_selection(&mut self, selection: Option<Selection>) {
-        self.metadata.retain(|(k, _)| k != SELECTION_KEY);
+        self.metadata.retain(|(k, _)| k != key::SELECTION_S);
         if let Some(s) = selection {
-            self.metadata.push((SELECTION_KEY.into(), s.value()));
+            self.metadata.push((key::SELECTION_S.into(), s.value()));
         }
     }
 }
@@ -181,7 +179,10 @@ mod tests {
     #[test]
     fn the_metadata_value_reads_back() {
         let mut m = Metadata::default();
-        m.set(SELECTION_KEY, Selection::new(2.25, 30.5).unwrap().value());
+        m.set(
+            key::SELECTION_S,
+            Selection::new(2.25, 30.5).unwrap().value(),
+        );
         assert_eq!(
             Selection::of(&m).unwrap(),
             Some(Selection::new(2.25, 30.5).unwrap())
@@ -195,9 +196,9 @@ mod tests {
             "1", "1;2;3", "x;2", "5;1", "-1;4", "1;1.2", "NaN;4", "1;inf",
         ] {
             let mut m = Metadata::default();
-            m.set(SELECTION_KEY, value);
+            m.set(key::SELECTION_S, value);
             let e = Selection::of(&m).unwrap_err();
-            assert!(e.contains(SELECTION_KEY), "{value}: {e}");
+            assert!(e.contains(key::SELECTION_S), "{value}: {e}");
         }
     }
 

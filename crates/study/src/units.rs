@@ -39,8 +39,7 @@ pub fn with_trial(
 ) -> Vec<UnitRecord> {
     found
         .into_iter()
-        .map(|(id, evidence)| {
-            let sensor = id.to_string();
+        .map(|(sensor, evidence)| {
             let mut record = records
                 .iter()
                 .find(|r| r.sensor == sensor)
@@ -87,8 +86,13 @@ mod tests {
         // here, to the last digit or so; the store keeps the numbers as
         // they are).
         let text = serde_json::to_string(&updated[0]).unwrap();
+        // The sensor is stored as its two digits, as records always were.
+        assert!(text.contains(r#""sensor":"11""#), "{text}");
         let back: UnitRecord = serde_json::from_str(&text).unwrap();
-        assert_eq!((back.sensor.as_str(), back.evidence.trials), ("11", 2));
+        assert_eq!(
+            (back.sensor.to_string(), back.evidence.trials),
+            ("11".into(), 2)
+        );
         let (a, b) = (
             back.evidence.calibration(),
             updated[0].evidence.calibration(),

@@ -3,7 +3,7 @@
 
 use jointlab_fusion::Method;
 use jointlab_protocol::recording::{Recording, HEADER};
-use jointlab_protocol::{Decoded, LineDecoder};
+use jointlab_protocol::{Decoded, LineDecoder, SensorId};
 use jointlab_sim::{Scenario, Simulator};
 use jointlab_study::assemble::{self, Disclosure, Identity};
 use jointlab_study::export::{bundle, processed, summary, workbook, TrialRef};
@@ -31,8 +31,8 @@ fn new_trial() -> Trial {
         "demo",
     );
     t.id = Some(7);
-    t.hand = Some("11".into());
-    t.forearm = Some("12".into());
+    t.hand = SensorId::from_number(11);
+    t.forearm = SensorId::from_number(12);
     t
 }
 
@@ -311,7 +311,7 @@ fn an_export_imports_back_to_the_same_rows() {
         imported.trial.trial_type, trial.trial_type,
         "the file's trial_type wins"
     );
-    assert_eq!(imported.trial.hand.as_deref(), Some("11"));
+    assert_eq!(imported.trial.hand, SensorId::from_number(11));
     assert_eq!(
         imported.trial.side,
         Some(WristSide::Right),

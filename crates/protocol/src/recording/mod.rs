@@ -18,6 +18,8 @@
 //! Rows are split by `csv-core`, so a spreadsheet's quoted numbers (`"11"`)
 //! read as the numbers they are.
 
+pub mod key;
+
 use crate::line::{format_v1, parse_v1_fields, V1_FIELDS};
 use crate::malformed::Malformed;
 use crate::packet::{Packet, Scale, SensorId};
@@ -70,26 +72,26 @@ impl Metadata {
     pub fn scale(&self) -> Scale {
         let read = |key, default| self.get(key).and_then(parse_positive).unwrap_or(default);
         Scale {
-            acc_lsb_per_g: read("acc_lsb_per_g", Scale::THESIS.acc_lsb_per_g),
-            gyro_lsb_per_dps: read("gyro_lsb_per_dps", Scale::THESIS.gyro_lsb_per_dps),
-            mag_ut_per_lsb: read("mag_ut_per_lsb", Scale::THESIS.mag_ut_per_lsb),
+            acc_lsb_per_g: read(key::ACC_LSB_PER_G, Scale::THESIS.acc_lsb_per_g),
+            gyro_lsb_per_dps: read(key::GYRO_LSB_PER_DPS, Scale::THESIS.gyro_lsb_per_dps),
+            mag_ut_per_lsb: read(key::MAG_UT_PER_LSB, Scale::THESIS.mag_ut_per_lsb),
         }
     }
 
     /// The hand sensor's id (`hand=11`), if given.
     pub fn hand(&self) -> Option<SensorId> {
-        self.get("hand").and_then(parse_id)
+        self.get(key::HAND).and_then(parse_id)
     }
 
     /// The forearm sensor's id (`forearm=12`), if given.
     pub fn forearm(&self) -> Option<SensorId> {
-        self.get("forearm").and_then(parse_id)
+        self.get(key::FOREARM).and_then(parse_id)
     }
 
     /// Checks the known keys; the error says which key and why.
     fn validate(&self, key: &str, value: &str) -> Result<(), String> {
         match key {
-            "acc_lsb_per_g" | "gyro_lsb_per_dps" | "mag_ut_per_lsb" => {
+            key::ACC_LSB_PER_G | key::GYRO_LSB_PER_DPS | key::MAG_UT_PER_LSB => {
                 let (low, high) = plausible_scale(key);
                 match parse_positive(value) {
                     Some(v) if (low..=high).contains(&v) => Ok(()),
@@ -103,7 +105,7 @@ impl Metadata {
                     )),
                 }
             }
-            "hand" | "forearm" => parse_id(value).map(|_| ()).ok_or_else(|| {
+            key::HAND | key::FOREARM => parse_id(value).map(|_| ()).ok_or_else(|| {
                 alloc::format!("{key}={:?} is not a two-digit sensor id", shortened(value))
             }),
             _ => Ok(()),
@@ -116,8 +118,8 @@ impl Metadata {
 /// hostile file cannot turn every sample into noise or infinity.
 fn plausible_scale(key: &str) -> (f64, f64) {
     match key {
-        "acc_lsb_per_g" => (1.0, 1e7),
-        "gyro_lsb_per_dps" => (1e-2, 1e6),
+        key::ACC_LSB_PER_G => (1.0, 1e7),
+        key::GYRO_LSB_PER_DPS => (1e-2, 1e6),
         _ => (1e-5, 1e3),
     }
 }

@@ -243,7 +243,7 @@ pub fn plan(here: &Contents, backup: &Contents) -> Plan {
         &mut out,
         &here.units,
         &backup.units,
-        |u| u.sensor.clone(),
+        |u| u.sensor.to_string(),
         |u| format!("unit history of sensor {}", u.sensor),
         Write::Unit,
     );

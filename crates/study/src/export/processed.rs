@@ -41,7 +41,7 @@ pub fn processed_csv(
         let _ = writeln!(
             out,
             "# {}={}",
-            crate::selection::SELECTION_KEY,
+            jointlab_protocol::recording::key::SELECTION_S,
             selection.value()
         );
     }

@@ -4,7 +4,7 @@
 
 use crate::model::{Chunk, Trial, TrialStatus};
 use crate::process;
-use jointlab_protocol::recording::{ChunkedReader, Recording, RecordingWriter, Row};
+use jointlab_protocol::recording::{key, ChunkedReader, Recording, RecordingWriter, Row};
 use jointlab_protocol::summary::sensor_stats;
 use std::fmt;
 
@@ -200,7 +200,7 @@ fn validate(
     let meta = &recording.metadata;
     let mut trial = Trial::new(
         patient_id,
-        meta.get("trial_type").unwrap_or(default_type),
+        meta.get(key::TRIAL_TYPE).unwrap_or(default_type),
         TrialStatus::Imported,
         now_epoch_ms,
         &format!("file {file_name}"),
@@ -209,13 +209,13 @@ fn validate(
     trial.samples = recording.rows.len() as u64;
     trial.lost = stats.iter().map(|(_, s)| s.lost).sum();
     trial.malformed = malformed;
-    trial.hand = meta.hand().map(|id| id.to_string());
-    trial.forearm = meta.forearm().map(|id| id.to_string());
-    trial.notes = meta.get("notes").unwrap_or_default().into();
+    trial.hand = meta.hand();
+    trial.forearm = meta.forearm();
+    trial.notes = meta.get(key::NOTES).unwrap_or_default().into();
     trial.side = side;
     // What an export of this app wrote of the trial record itself.
-    trial.gaps = meta.get("gaps").map(parse_gaps).unwrap_or_default();
-    trial.was_interrupted = meta.get("interrupted") == Some("true");
+    trial.gaps = meta.get(key::GAPS).map(parse_gaps).unwrap_or_default();
+    trial.was_interrupted = meta.get(key::INTERRUPTED) == Some("true");
     // The file's own metadata, less what the trial record holds itself.
     trial.metadata = meta
         .entries
@@ -223,15 +223,15 @@ fn validate(
         .filter(|(k, _)| {
             !matches!(
                 k.as_str(),
-                "hand"
-                    | "forearm"
-                    | "trial_type"
-                    | "notes"
-                    | "status"
-                    | "patient"
-                    | "gaps"
-                    | "interrupted"
-                    | process::SIDE_KEY
+                key::HAND
+                    | key::FOREARM
+                    | key::TRIAL_TYPE
+                    | key::NOTES
+                    | key::STATUS
+                    | key::PATIENT
+                    | key::GAPS
+                    | key::INTERRUPTED
+                    | key::SIDE
             )
         })
         .cloned()
