@@ -197,8 +197,9 @@ pub fn TrialView(trial: Trial) -> impl IntoView {
     let plot = Signal::derive(move || {
         let lines = markers.with(|list| marker_lines(list, selection.get()));
         analysis.with(|a| {
-            a.as_ref()
-                .map_or_else(PlotData::default, |a| main_plot(&a.best, window.get(), lines))
+            a.as_ref().map_or_else(PlotData::default, |a| {
+                main_plot(&a.best, window.get(), lines)
+            })
         })
     });
     let end_s = Signal::derive(move || {

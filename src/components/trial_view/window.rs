@@ -25,10 +25,18 @@ fn panned((from, to): (f64, f64), fraction: f64, end_s: f64) -> (f64, f64) {
 #[component]
 pub(super) fn WindowToolbar(window: RwSignal<(f64, f64)>, end_s: Signal<f64>) -> impl IntoView {
     let zoom = move |factor: f64| {
-        window.set(zoomed(window.get_untracked(), factor, end_s.get_untracked()))
+        window.set(zoomed(
+            window.get_untracked(),
+            factor,
+            end_s.get_untracked(),
+        ))
     };
     let pan = move |fraction: f64| {
-        window.set(panned(window.get_untracked(), fraction, end_s.get_untracked()))
+        window.set(panned(
+            window.get_untracked(),
+            fraction,
+            end_s.get_untracked(),
+        ))
     };
     view! {
         <div class="toolbar no-print">

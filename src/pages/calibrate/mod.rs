@@ -198,4 +198,3 @@ pub fn CalibratePage() -> impl IntoView {
         </section>
     }
 }
-

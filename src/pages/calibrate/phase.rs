@@ -69,7 +69,10 @@ mod tests {
         let ready = Phase::Countdown { until_ms: 3000.0 };
         assert_eq!(prompt(ready, CalibrationKind::Table, 500.0), "Get ready: 3");
         let capture = Phase::Capturing { started_ms: 0.0 };
-        assert_eq!(prompt(capture, CalibrationKind::Table, 2000.0), "Hold still (10 s left)");
+        assert_eq!(
+            prompt(capture, CalibrationKind::Table, 2000.0),
+            "Hold still (10 s left)"
+        );
         assert_eq!(
             prompt(capture, CalibrationKind::SixFace, 10_000.0),
             "Face 2 of 6: upside down (z down). Hold still (44 s left)"
