@@ -26,7 +26,7 @@ for path in $changed; do
 done
 packages=($(printf '%s\n' "${packages[@]%%/*}" | sort -u))
 if [ ${#packages[@]} -eq 0 ]; then
-  packages=(jointlab-protocol jointlab-fusion jointlab-sim jointlab-study jointlab-cli jointlab-app)
+  packages=(jointlab-protocol jointlab-fusion jointlab-sim jointlab-study jointlab-score jointlab-cli jointlab-app)
 fi
 flags=()
 for p in "${packages[@]}"; do flags+=(-p "$p"); done

@@ -9,8 +9,7 @@
 use super::peaks::PeakHold;
 use super::sensor_warning::{RecentFlags, SensorWarning};
 use jointlab_fusion::input::StreamSample;
-use jointlab_fusion::wrist::selfcal::SelfCalibration;
-use jointlab_fusion::wrist::{self, JointModel, WristParams, WristStream};
+use jointlab_fusion::wrist::{self, JointModel, SelfCalibration, WristParams, WristStream};
 use jointlab_fusion::Caveats;
 use jointlab_fusion::{AngleSample, Quality, Role, Roles};
 use jointlab_protocol::clock::ClockFitter;

@@ -3,7 +3,7 @@
 use crate::history::{leave_calibrated_sensors, units_history};
 use crate::input::read_recording;
 use anyhow::{Context, Result};
-use jointlab_fusion::{AngleSeries, Method, Roles};
+use jointlab_fusion::{AngleSeries, Method, Roles, RunOptions};
 use jointlab_protocol::SensorId;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
@@ -59,7 +59,12 @@ pub fn run(args: &Args) -> Result<()> {
         None => Default::default(),
     };
     leave_calibrated_sensors(&mut history, &recording, roles);
-    let series = args.method.run_with_history(&input, &calibration, &history);
+    let options = RunOptions {
+        calibration,
+        history,
+        axes: None,
+    };
+    let series = args.method.run(&input, &options);
     warn_caveats(&args.recording, &series);
     match &args.out {
         Some(path) => {

@@ -6,8 +6,7 @@
 use crate::angles::parse_id;
 use crate::input::read_recording;
 use anyhow::{anyhow, Result};
-use jointlab_fusion::wrist::axes::AxisParams;
-use jointlab_fusion::wrist::{self, AxisSearch, WristParams};
+use jointlab_fusion::wrist::{self, AxisParams, AxisSearch};
 use jointlab_fusion::{Roles, TwoSensorInput};
 use jointlab_protocol::recording::key;
 use jointlab_protocol::SensorId;
@@ -86,8 +85,8 @@ pub fn run(args: &Args) -> Result<()> {
             } else {
                 AxisSearch::Nominal
             };
-            let (_, fit) = wrist::run_with_axes(&input, &WristParams::default(), search);
-            let fit = fit.ok_or_else(|| anyhow!("{shown}: no samples to fit"))?;
+            let fit = wrist::fit_axes(&input, search)
+                .ok_or_else(|| anyhow!("{shown}: no samples to fit"))?;
             let m = &fit.mounting;
             // Then where each segment's long axis sits at zero flexion and
             // deviation: for an unknown mounting, the motion's middle

@@ -7,7 +7,7 @@ use crate::angles::parse_method;
 use crate::history::{evidence_of_files, leave_calibrated_sensors, pooled, FoundEvidence};
 use crate::input::{read_recording, recordings_under};
 use anyhow::{Context, Result};
-use jointlab_fusion::{Method, Roles};
+use jointlab_fusion::{Method, Roles, RunOptions};
 use jointlab_study::analysis::report::{ReportParams, TrialReport};
 use jointlab_study::selection::Selection;
 use rayon::prelude::*;
@@ -116,7 +116,12 @@ fn summarise(
             pooled(found, [roles.hand, roles.forearm], Some(k))
         });
         leave_calibrated_sensors(&mut units, &recording, roles);
-        let series = method.run_with_history(&input, &calibration, &units);
+        let options = RunOptions {
+            calibration,
+            history: units,
+            axes: None,
+        };
+        let series = method.run(&input, &options);
         let selection = Selection::of(&recording.metadata)
             .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
         let series = match selection {

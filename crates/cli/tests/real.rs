@@ -7,8 +7,8 @@ mod common;
 
 use common::{jointlab, temp_dir};
 use flate2::read::MultiGzDecoder;
-use jointlab_fusion::evaluate::{score_either_sign, TruthSample};
 use jointlab_fusion::AngleSample;
+use jointlab_score::{score_either_sign, TruthSample};
 use std::io::Read;
 use std::path::PathBuf;
 

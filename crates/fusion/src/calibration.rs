@@ -9,7 +9,7 @@
 //!   what is left after the table offset, the thesis's `E_placement`.
 
 use crate::input::{SensorSeries, TwoSensorInput};
-use crate::method::{Calibration, Method};
+use crate::method::{Calibration, Method, RunOptions};
 use alloc::vec::Vec;
 use core::fmt;
 use core::ops::Range;
@@ -204,7 +204,11 @@ pub fn still_offset(
     method: Method,
     calibration: &Calibration,
 ) -> Result<f64, CalibrationError> {
-    let series = method.run_calibrated(input, calibration);
+    let options = RunOptions {
+        calibration: *calibration,
+        ..RunOptions::default()
+    };
+    let series = method.run(input, &options);
     let settled: Vec<f64> = series
         .samples
         .iter()

@@ -14,14 +14,12 @@
 //! | [`angles`] | the contract's flexion/deviation decomposition and unwrapping |
 //! | [`calibration`] | the guided calibrations: six-face (per sensor), table and zero offsets (per pair) |
 //! | [`method`] | the method names the command line and the app offer |
-//! | [`evaluate`] | scoring against a ground truth (the accuracy benchmark) |
 #![no_std]
 #![forbid(unsafe_code)]
 extern crate alloc;
 
 pub mod angles;
 pub mod calibration;
-pub mod evaluate;
 pub mod input;
 pub mod method;
 pub mod output;
@@ -30,5 +28,5 @@ pub mod vqf;
 pub mod wrist;
 
 pub use input::{Role, Roles, SensorSeries, TwoSensorInput};
-pub use method::{Calibration, Method};
+pub use method::{Calibration, Method, RunOptions};
 pub use output::{AngleSample, AngleSeries, Caveat, Caveats, Quality};

@@ -43,6 +43,22 @@ impl Calibration {
     }
 }
 
+/// What a run takes besides the recording; the default is an uncalibrated
+/// first trial with the method's own axis fit.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    /// The guided calibrations' offsets and the user's word on the sign.
+    pub calibration: Calibration,
+    /// What earlier trials of the same units showed of their errors
+    /// ([hand, forearm], [`wrist::unit_evidence`]); the thesis method has
+    /// no use for it.
+    pub history: [UnitEvidence; 2],
+    /// The axis fit of the offline wrist methods, in place of the
+    /// method's own (`best`: from the nominal mounting; `best-any-mounting`:
+    /// from every direction). `None` keeps the method's.
+    pub axes: Option<AxisSearch>,
+}
+
 /// A joint-angle method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
@@ -78,47 +94,32 @@ impl Method {
         Method::ALL.into_iter().find(|m| m.name() == name)
     }
 
-    /// Runs the method on a whole trial, uncalibrated.
-    pub fn run(self, input: &TwoSensorInput) -> AngleSeries {
-        self.run_calibrated(input, &Calibration::default())
-    }
-
-    /// Runs the method with stored calibration offsets.
-    pub fn run_calibrated(self, input: &TwoSensorInput, calibration: &Calibration) -> AngleSeries {
-        self.run_with_history(input, calibration, &Default::default())
-    }
-
-    /// Runs the method with stored calibration offsets and what earlier
-    /// trials of the same units showed of their errors ([hand, forearm],
-    /// [`wrist::unit_evidence`]; the thesis method has no use for it).
-    pub fn run_with_history(
-        self,
-        input: &TwoSensorInput,
-        calibration: &Calibration,
-        history: &[UnitEvidence; 2],
-    ) -> AngleSeries {
-        let params = ThesisParams {
-            table_offset_deg: calibration.table_offset_deg,
-            placement_offset_deg: calibration.zero_offset_deg,
-            ..ThesisParams::default()
+    /// Runs the method on a whole trial.
+    pub fn run(self, input: &TwoSensorInput, options: &RunOptions) -> AngleSeries {
+        let calibration = &options.calibration;
+        let wrist_run = |search: AxisSearch| {
+            let search = options.axes.unwrap_or(search);
+            wrist::run(input, &WristParams::default(), search, &options.history).0
         };
-        match self {
-            Method::Thesis => thesis::run(input, &params),
-            Method::Best | Method::BestStreaming | Method::BestAnyMounting => {
-                let params = WristParams::default();
-                let mut series = if self == Method::Best {
-                    wrist::run_with_history(input, &params, AxisSearch::Nominal, history).0
-                } else if self == Method::BestAnyMounting {
-                    wrist::run_with_history(input, &params, AxisSearch::Any, history).0
-                } else {
-                    wrist::run_streaming_with_history(input, &params, history)
+        let mut series = match self {
+            Method::Thesis => {
+                let params = ThesisParams {
+                    table_offset_deg: calibration.table_offset_deg,
+                    placement_offset_deg: calibration.zero_offset_deg,
+                    ..ThesisParams::default()
                 };
-                calibration.apply_flexion_sign(&mut series);
-                for s in &mut series.samples {
-                    s.flexion_deg -= calibration.table_offset_deg + calibration.zero_offset_deg;
-                }
-                series
+                return thesis::run(input, &params);
             }
+            Method::Best => wrist_run(AxisSearch::Nominal),
+            Method::BestAnyMounting => wrist_run(AxisSearch::Any),
+            Method::BestStreaming => {
+                wrist::run_streaming(input, &WristParams::default(), &options.history)
+            }
+        };
+        calibration.apply_flexion_sign(&mut series);
+        for s in &mut series.samples {
+            s.flexion_deg -= calibration.table_offset_deg + calibration.zero_offset_deg;
         }
+        series
     }
 }

@@ -2,9 +2,9 @@
 //! own tables, and its known weak spots show up as the thesis describes them.
 //! Seed 1 is docs/accuracy.md's draw of the two units.
 
-use jointlab_fusion::evaluate::{score, Scores, TruthSample};
 use jointlab_fusion::thesis::{self, ThesisParams};
 use jointlab_fusion::{Roles, TwoSensorInput};
+use jointlab_score::{score, Scores, TruthSample};
 use jointlab_sim::scenario::{Scenario, Setup};
 use jointlab_sim::{Output, Simulator};
 

@@ -2,11 +2,9 @@
 //! targets: the thesis's rigs, free wrist activity, other sampling rates, a
 //! poor radio link, and the streaming form beside the offline one.
 
-use jointlab_fusion::evaluate::{
-    first_and_last_rmse_deg, score, score_either_sign, Scores, TruthSample,
-};
 use jointlab_fusion::wrist::{self, AxisSearch, UnitEvidence, WristParams};
-use jointlab_fusion::{AngleSeries, Calibration, Method, Roles, TwoSensorInput};
+use jointlab_fusion::{AngleSeries, Method, Roles, RunOptions, TwoSensorInput};
+use jointlab_score::{first_and_last_rmse_deg, score, score_either_sign, Scores, TruthSample};
 use jointlab_sim::imu::ImuModel;
 use jointlab_sim::scenario::Setup;
 use jointlab_sim::{Output, Scenario, Simulator};
@@ -33,11 +31,20 @@ fn truth_of(out: &Output) -> Vec<TruthSample> {
         .collect()
 }
 
+/// `best` with the contract's mounting kept, no axis fit.
+fn nominal_mounting(input: &TwoSensorInput) -> AngleSeries {
+    let options = RunOptions {
+        axes: Some(AxisSearch::None),
+        ..RunOptions::default()
+    };
+    Method::Best.run(input, &options)
+}
+
 fn run(out: &Output, method: Method, min_plateau_s: f64) -> (AngleSeries, Scores) {
     let roles = Roles::resolve(&out.recording, None, None).unwrap();
     let input = TwoSensorInput::from_recording(&out.recording, roles);
     let truth = truth_of(out);
-    let series = method.run(&input);
+    let series = method.run(&input, &RunOptions::default());
     assert_eq!(series.samples.len(), input.hand.len());
     if method != Method::Thesis {
         assert_eq!(series.quality.len(), input.hand.len());
@@ -233,7 +240,11 @@ fn started_from_the_units_history_the_streaming_form_stays_within_one_and_a_half
             let input = input_of(&trial.out);
             let truth = truth_of(&trial.out);
             let rmse = |method: Method| {
-                let series = method.run_with_history(&input, &Calibration::default(), &history);
+                let options = RunOptions {
+                    history: history.clone(),
+                    ..RunOptions::default()
+                };
+                let series = method.run(&input, &options);
                 score(&series.samples, &truth, 0.3).rmse_deg
             };
             let (offline, streaming) = (rmse(Method::Best), rmse(Method::BestStreaming));
@@ -295,7 +306,7 @@ fn misplaced_sensors_are_corrected_by_the_axis_fit_up_to_the_unseeable_offset() 
     let out = simulate("free-wrist-misplaced", |_| {});
     let roles = Roles::resolve(&out.recording, None, None).unwrap();
     let input = TwoSensorInput::from_recording(&out.recording, roles);
-    let (_, fit) = wrist::run_with_axes(&input, &WristParams::default(), AxisSearch::Nominal);
+    let fit = wrist::fit_axes(&input, AxisSearch::Nominal);
     let fit = fit.unwrap();
     assert!(fit.identified, "{fit:?}");
     let (series, best) = run(&out, Method::Best, 0.0);
@@ -306,7 +317,7 @@ fn misplaced_sensors_are_corrected_by_the_axis_fit_up_to_the_unseeable_offset() 
         "{:.2}",
         best.rmse_offset_free_deg
     );
-    let nominal = wrist::run_with_axes(&input, &WristParams::default(), AxisSearch::None).0;
+    let nominal = nominal_mounting(&input);
     let truth = truth_of(&out);
     let without_fit = score(&nominal.samples, &truth, 0.0);
     assert!(
@@ -347,7 +358,8 @@ fn any_mounting_is_found_from_every_direction_and_a_one_axis_rig_is_refused() {
         let out = simulate_units("free-wrist-unknown-mounting", seed, |_| {});
         let roles = Roles::resolve(&out.recording, None, None).unwrap();
         let input = TwoSensorInput::from_recording(&out.recording, roles);
-        let (series, fit) = wrist::run_with_axes(&input, &WristParams::default(), AxisSearch::Any);
+        let series = Method::BestAnyMounting.run(&input, &RunOptions::default());
+        let fit = wrist::fit_axes(&input, AxisSearch::Any);
         assert!(fit.unwrap().identified, "seed {seed}: {fit:?}");
         let truth = truth_of(&out);
         // The flexion axis's sign is unknown with an unknown mounting: score both.
@@ -355,7 +367,7 @@ fn any_mounting_is_found_from_every_direction_and_a_one_axis_rig_is_refused() {
         assert!(rmse <= 1.0, "seed {seed}: {rmse:.2}");
         // The default method finds that the contract's mounting does not
         // fit, searches as well, and says the sign is not known.
-        let best = Method::Best.run(&input);
+        let best = Method::Best.run(&input, &RunOptions::default());
         assert!(
             best.caveats.sign_unknown && !best.caveats.mounting_not_identified,
             "seed {seed}: {:?}",
@@ -364,7 +376,7 @@ fn any_mounting_is_found_from_every_direction_and_a_one_axis_rig_is_refused() {
         let best_rmse = score_either_sign(&best.samples, &truth, 0.0).rmse_offset_free_deg;
         assert!(best_rmse <= 1.0, "seed {seed}: best {best_rmse:.2}");
         // The contract's mounting alone is far off here.
-        let nominal = wrist::run_with_axes(&input, &WristParams::default(), AxisSearch::None).0;
+        let nominal = nominal_mounting(&input);
         let nominal = score_either_sign(&nominal.samples, &truth, 0.0).rmse_offset_free_deg;
         assert!(nominal > 10.0 * rmse, "seed {seed}: nominal {nominal:.2}");
     }
@@ -373,7 +385,7 @@ fn any_mounting_is_found_from_every_direction_and_a_one_axis_rig_is_refused() {
     let rig = simulate("pan-tilt-250ms", |_| {});
     let roles = Roles::resolve(&rig.recording, None, None).unwrap();
     let input = TwoSensorInput::from_recording(&rig.recording, roles);
-    let (_, fit) = wrist::run_with_axes(&input, &WristParams::default(), AxisSearch::Any);
+    let fit = wrist::fit_axes(&input, AxisSearch::Any);
     let fit = fit.unwrap();
     assert!(!fit.identified, "{fit:?}");
     assert!(fit.problem(&Default::default()).is_some());
@@ -386,7 +398,7 @@ fn each_sensors_own_angle_comes_for_every_sample_and_agrees_with_the_thesis_at_r
     let input = TwoSensorInput::from_recording(&out.recording, roles);
     let clip = wrist::gyro_clip_dps(&input.scale);
     for series in [&input.hand, &input.forearm] {
-        let estimates = wrist::sensor::track_series(series, &WristParams::default(), clip);
+        let estimates = wrist::track_series(series, &WristParams::default(), clip);
         assert_eq!(estimates.len(), series.len());
         assert!(estimates
             .windows(2)
@@ -425,7 +437,7 @@ fn a_hinge_in_any_mounting_is_read_offline_and_live() {
     let truth = truth_of(&out);
     let roles = Roles::resolve(&out.recording, None, None).unwrap();
     let input = TwoSensorInput::from_recording(&out.recording, roles);
-    let best = Method::Best.run(&input);
+    let best = Method::Best.run(&input, &RunOptions::default());
     assert!(
         best.caveats.deviation_not_measured && best.caveats.sign_unknown,
         "{:?}",
@@ -433,7 +445,7 @@ fn a_hinge_in_any_mounting_is_read_offline_and_live() {
     );
     let rmse = score_either_sign(&best.samples, &truth, 0.0).rmse_offset_free_deg;
     assert!(rmse <= 1.0, "offline {rmse:.2}");
-    let live = Method::BestStreaming.run(&input);
+    let live = Method::BestStreaming.run(&input, &RunOptions::default());
     assert!(live.caveats.sign_unknown, "{:?}", live.caveats);
     let sure = confident(&live, 0.8);
     assert!(
@@ -463,7 +475,7 @@ fn a_vertical_hinge_is_flagged_and_a_fast_pendulum_is_a_hinge() {
     let out = simulate("pendulum-90hz", |_| {});
     let roles = Roles::resolve(&out.recording, None, None).unwrap();
     let input = TwoSensorInput::from_recording(&out.recording, roles);
-    let best = Method::Best.run(&input);
+    let best = Method::Best.run(&input, &RunOptions::default());
     assert!(best.caveats.deviation_not_measured, "{:?}", best.caveats);
     let rmse = score_either_sign(&best.samples, &truth_of(&out), 0.0).rmse_offset_free_deg;
     assert!(rmse <= 3.0, "{rmse:.2}");
@@ -477,7 +489,7 @@ fn the_live_form_says_when_the_contracts_mounting_does_not_fit() {
     let out = simulate("free-wrist-unknown-mounting", |_| {});
     let roles = Roles::resolve(&out.recording, None, None).unwrap();
     let input = TwoSensorInput::from_recording(&out.recording, roles);
-    let live = Method::BestStreaming.run(&input);
+    let live = Method::BestStreaming.run(&input, &RunOptions::default());
     assert!(live.caveats.mounting_not_identified, "{:?}", live.caveats);
     let mut confidence: Vec<f64> = live.quality.iter().map(|q| q.confidence).collect();
     confidence.sort_by(f64::total_cmp);

@@ -9,7 +9,7 @@
 
 use crate::model::{RangeOfMotion, Trial, WristSide};
 use jointlab_fusion::calibration::SensorCalibration;
-use jointlab_fusion::{AngleSeries, Calibration, Method, Roles, TwoSensorInput};
+use jointlab_fusion::{AngleSeries, Calibration, Method, Roles, RunOptions, TwoSensorInput};
 use jointlab_protocol::recording::{key, shortened, Metadata, Recording};
 use jointlab_protocol::SensorId;
 
@@ -195,7 +195,11 @@ pub fn roles(trial: &Trial, recording: &Recording) -> Result<Roles, String> {
 pub fn angles(trial: &Trial, recording: &Recording, method: Method) -> Result<AngleSeries, String> {
     let roles = roles(trial, recording)?;
     let (input, calibration) = calibrated_input(recording, roles)?;
-    Ok(method.run_calibrated(&input, &calibration))
+    let options = RunOptions {
+        calibration,
+        ..RunOptions::default()
+    };
+    Ok(method.run(&input, &options))
 }
 
 /// The angles of the part of the trial that counts: computed over the
@@ -214,7 +218,11 @@ pub fn counted_angles(
 pub fn range_of_motion(trial: &Trial, recording: &Recording) -> Option<RangeOfMotion> {
     let roles = roles(trial, recording).ok()?;
     let (input, calibration) = calibrated_input(recording, roles).ok()?;
-    let whole = Method::Best.run_calibrated(&input, &calibration);
+    let options = RunOptions {
+        calibration,
+        ..RunOptions::default()
+    };
+    let whole = Method::Best.run(&input, &options);
     let counted = crate::selection::counted(whole.clone(), &recording.metadata).ok()?;
     let mut rom = RangeOfMotion::of(&counted, Method::Best.name())?;
     rom.flags = crate::analysis::quality::flags(Some(trial), &input, &whole)

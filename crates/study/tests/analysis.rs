@@ -1,7 +1,7 @@
 //! Repetitions, range of motion and quality flags on simulated trials with
 //! known truth.
 
-use jointlab_fusion::{AngleSample, AngleSeries, Method, Roles, TwoSensorInput};
+use jointlab_fusion::{AngleSample, AngleSeries, Method, Roles, RunOptions, TwoSensorInput};
 use jointlab_sim::{Scenario, Simulator};
 use jointlab_study::analysis::report::{ReportParams, TrialReport};
 use jointlab_study::analysis::{repetitions, FlagKind};
@@ -38,7 +38,7 @@ fn repetitions_and_range_match_the_truth() {
     // The rigs: the best method is within a few degrees there (docs/analysis.md).
     for name in ["butterfly-slow", "pan-tilt-250ms"] {
         let c = case(name, 1);
-        let series = Method::Best.run(&c.input);
+        let series = Method::Best.run(&c.input, &RunOptions::default());
         let params = ReportParams::default();
         let report = TrialReport::new(None, &c.input, &series, Method::Best, &params);
         let truth_reps = repetitions::detect(&c.truth, &params.repetitions);
@@ -98,7 +98,7 @@ fn repetitions_and_range_match_the_truth() {
 #[test]
 fn free_wrist_range_of_motion_within_two_degrees() {
     let c = case("free-wrist", 1);
-    let series = Method::Best.run(&c.input);
+    let series = Method::Best.run(&c.input, &RunOptions::default());
     let rom = RangeOfMotion::of(&series, "best").unwrap();
     let truth = RangeOfMotion::of(&c.truth, "truth").unwrap();
     for (got, want) in [
@@ -113,7 +113,7 @@ fn free_wrist_range_of_motion_within_two_degrees() {
 #[test]
 fn fast_shaking_is_flagged_as_saturation_and_a_clean_rig_is_not() {
     let c = case("free-wrist", 1);
-    let series = Method::Best.run(&c.input);
+    let series = Method::Best.run(&c.input, &RunOptions::default());
     let report = TrialReport::new(
         None,
         &c.input,
@@ -134,7 +134,7 @@ fn fast_shaking_is_flagged_as_saturation_and_a_clean_rig_is_not() {
         saturations[0].text
     );
     let clean = case("fixed-angle-30", 1);
-    let series = Method::Best.run(&clean.input);
+    let series = Method::Best.run(&clean.input, &RunOptions::default());
     let report = TrialReport::new(
         None,
         &clean.input,
@@ -235,10 +235,13 @@ fn samples_flagged_as_imu_errors_are_left_out_and_said_in_words() {
             .status
             .is_none_or(|s| s.flags & Status::IMU_ERROR == 0)
     });
-    let series = Method::Best.run(&input);
+    let series = Method::Best.run(&input, &RunOptions::default());
     assert_eq!(
         series,
-        Method::Best.run(&TwoSensorInput::from_recording(&without, roles))
+        Method::Best.run(
+            &TwoSensorInput::from_recording(&without, roles),
+            &RunOptions::default()
+        )
     );
     let flags = jointlab_study::analysis::quality::flags(None, &input, &series);
     let said: Vec<&str> = flags

@@ -19,7 +19,7 @@ use about::AboutMeasurement;
 use figures::ReportFigures;
 use header::ReportHeader;
 use jointlab_fusion::wrist::{self, WristParams};
-use jointlab_fusion::{AngleSeries, Method, SensorSeries, TwoSensorInput};
+use jointlab_fusion::{AngleSeries, Method, RunOptions, SensorSeries, TwoSensorInput};
 use jointlab_study::analysis::report::{ReportParams, TrialReport};
 use jointlab_study::normal::{normal, Measure};
 use jointlab_study::selection::Selection;
@@ -53,14 +53,18 @@ impl TrialAnalysis {
         let recording = assemble::recording(trial, &chunks).map_err(|e| e.to_string())?;
         let roles = process::roles(trial, &recording)?;
         let (input, calibration) = process::calibrated_input(&recording, roles)?;
-        let best = Method::Best.run_calibrated(&input, &calibration);
-        let thesis = Method::Thesis.run_calibrated(&input, &calibration);
+        let options = RunOptions {
+            calibration,
+            ..RunOptions::default()
+        };
+        let best = Method::Best.run(&input, &options);
+        let thesis = Method::Thesis.run(&input, &options);
         // Both sensors on the common time base (each has its own clock),
         // from the first hand sample, as the flexion's time axis.
         let first_ms = input.hand.aligned_ms.first().copied().unwrap_or(0.0);
         let clip_dps = wrist::gyro_clip_dps(&input.scale);
         let own = |s: &SensorSeries| -> Vec<(f64, f64)> {
-            wrist::sensor::track_series(s, &WristParams::default(), clip_dps)
+            wrist::track_series(s, &WristParams::default(), clip_dps)
                 .iter()
                 .map(|e| ((e.aligned_ms - first_ms) / 1000.0, e.about_y_deg()))
                 .collect()

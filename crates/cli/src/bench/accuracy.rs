@@ -7,13 +7,13 @@ use super::peers;
 use crate::input::read_recording;
 use anyhow::{Context, Result};
 use flate2::read::MultiGzDecoder;
-use jointlab_fusion::evaluate::{
-    first_and_last_rmse_deg, score, score_either_sign, Scores, TruthSample,
-};
 use jointlab_fusion::wrist::{self, UnitEvidence, WristParams};
-use jointlab_fusion::{AngleSample, AngleSeries, Calibration, Method, Roles, TwoSensorInput};
+use jointlab_fusion::{
+    AngleSample, AngleSeries, Calibration, Method, Roles, RunOptions, TwoSensorInput,
+};
 use jointlab_protocol::recording::Recording;
 use jointlab_protocol::SensorId;
+use jointlab_score::{first_and_last_rmse_deg, score, score_either_sign, Scores, TruthSample};
 use jointlab_sim::imu::ImuUnit;
 use jointlab_sim::{Scenario, Simulator};
 use std::io::Read;
@@ -78,7 +78,8 @@ fn simulated_table_offset(seed: u64) -> Result<f64> {
     let out = Simulator::new(scenario, seed).run_to_end();
     let roles = Roles::resolve(&out.recording, None, None)
         .map_err(|e| anyhow::anyhow!("table-calibration: {e}"))?;
-    let series = Method::Thesis.run(&TwoSensorInput::from_recording(&out.recording, roles));
+    let input = TwoSensorInput::from_recording(&out.recording, roles);
+    let series = Method::Thesis.run(&input, &RunOptions::default());
     let n = series.samples.len().max(1) as f64;
     Ok(series.samples.iter().map(|s| s.flexion_deg).sum::<f64>() / n)
 }
@@ -136,7 +137,11 @@ pub fn run(args: &Args) -> Result<()> {
             (Method::BestAnyMounting, Calibration::default()),
         ];
         for (method, calibration) in runs {
-            let (series, identifying) = shown(method.run_calibrated(&input, &calibration));
+            let options = RunOptions {
+                calibration,
+                ..RunOptions::default()
+            };
+            let (series, identifying) = shown(method.run(&input, &options));
             // An unknown mounting leaves the flexion axis's sign and zero unknown.
             let sign_free = method == Method::BestAnyMounting || series.caveats.sign_unknown;
             let s = if sign_free {
@@ -161,8 +166,11 @@ pub fn run(args: &Args) -> Result<()> {
         let history = history_of(&trials, &evidence, trial.units.as_ref(), Some(k));
         if history[0].trials > 0 {
             for method in [Method::Best, Method::BestStreaming, Method::BestAnyMounting] {
-                let (series, identifying) =
-                    shown(method.run_with_history(&input, &Calibration::default(), &history));
+                let options = RunOptions {
+                    history: history.clone(),
+                    ..RunOptions::default()
+                };
+                let (series, identifying) = shown(method.run(&input, &options));
                 let s = if method == Method::BestAnyMounting || series.caveats.sign_unknown {
                     score_either_sign(&series.samples, &trial.truth, trial.min_plateau_s)
                 } else {
@@ -260,7 +268,11 @@ fn session_drift(seed: u64, trials: &[Trial], evidence: &[[UnitEvidence; 2]]) ->
         (Method::BestStreaming, &history),
     ];
     for (method, history) in runs {
-        let series = method.run_with_history(&input, &Calibration::default(), history);
+        let options = RunOptions {
+            history: history.clone(),
+            ..RunOptions::default()
+        };
+        let series = method.run(&input, &options);
         let (first, last) = first_and_last_rmse_deg(&series.samples, &truth, 600.0);
         let label = match history[0].trials {
             0 => method.name().to_owned(),

@@ -4,7 +4,7 @@
 //! sample in arrival order.
 
 use jointlab_fusion::wrist::{self, WristParams, WristStream};
-use jointlab_fusion::{AngleSeries, Roles, TwoSensorInput};
+use jointlab_fusion::{AngleSeries, Method, Roles, RunOptions, TwoSensorInput};
 use jointlab_sim::{Scenario, Simulator};
 
 pub fn ten_minute_input() -> TwoSensorInput {
@@ -14,7 +14,7 @@ pub fn ten_minute_input() -> TwoSensorInput {
 }
 
 pub fn offline(input: &TwoSensorInput) -> AngleSeries {
-    wrist::run(input, &WristParams::default())
+    Method::Best.run(input, &RunOptions::default())
 }
 
 /// Every sample of both sensors through the streaming form, hand and

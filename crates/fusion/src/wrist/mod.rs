@@ -23,34 +23,43 @@
 //! | [`watch`] | the joint model a live stream follows, chosen as the motion shows it |
 //! | [`offline`] | the whole-trial form: forward and backward passes blended; the joint model (hinge, two-axis wrist, any mounting) chosen from the data |
 
-pub mod axes;
-pub mod combine;
-pub mod declip;
-pub mod heading;
-pub mod hinge;
-pub mod mounting;
-pub mod offline;
-pub mod params;
-pub mod refit;
-pub mod selfcal;
-pub mod sensor;
-pub mod stream;
-pub mod watch;
+mod axes;
+mod combine;
+mod declip;
+mod heading;
+mod hinge;
+mod mounting;
+mod offline;
+mod params;
+mod refit;
+mod selfcal;
+mod sensor;
+mod stream;
+mod watch;
 
+pub use axes::{AxisEstimate, AxisParams};
 pub use mounting::Mounting;
-pub use offline::{
-    run, run_streaming, run_streaming_with_history, run_with_axes, run_with_history, unit_evidence,
-    AxisSearch,
-};
+pub use offline::{unit_evidence, AxisSearch};
 pub use params::WristParams;
-pub use selfcal::UnitEvidence;
+pub use selfcal::{SelfCalibration, UnitEvidence};
+pub use sensor::{track_series, SensorEstimate};
 pub use stream::{WristSample, WristStream};
 pub use watch::JointModel;
 
+pub(crate) use offline::{run, run_streaming};
+
+use crate::input::TwoSensorInput;
 use jointlab_protocol::Scale;
 
 /// The gyroscope rate at which a sample counts as clipped, deg/s: a hair
 /// under the full scale of the 16-bit counts.
 pub fn gyro_clip_dps(scale: &Scale) -> f64 {
     32767.0 / scale.gyro_lsb_per_dps * 0.999
+}
+
+/// The joint's axes fitted to a whole trial's motion (`jointlab calibrate
+/// axes`), from where `search` says; `None` when not searched or the trial
+/// is empty.
+pub fn fit_axes(input: &TwoSensorInput, search: AxisSearch) -> Option<AxisEstimate> {
+    run(input, &WristParams::default(), search, &Default::default()).1
 }

@@ -52,19 +52,14 @@ enum Direction {
     Backward,
 }
 
-/// The streaming form over the whole trial, in arrival order; the
-/// caveats are those of the model it ended on.
-pub fn run_streaming(input: &TwoSensorInput, params: &WristParams) -> AngleSeries {
-    run_streaming_with_history(input, params, &Default::default())
-}
-
-/// The streaming form, each sensor corrected from the start by what
-/// earlier trials of the same unit showed of its errors ([hand, forearm],
-/// [`unit_evidence`]; empty evidence corrects nothing). It fits nothing
-/// itself: a fit from the poses seen so far needs 15 to 30 s before it
-/// corrects more than it tilts, and on a trial of a few minutes that
-/// start decides the error.
-pub fn run_streaming_with_history(
+/// The streaming form over the whole trial, in arrival order, each sensor
+/// corrected from the start by what earlier trials of the same unit showed
+/// of its errors ([hand, forearm], [`unit_evidence`]; empty evidence
+/// corrects nothing); the caveats are those of the model it ended on. It
+/// fits nothing itself: a fit from the poses seen so far needs 15 to 30 s
+/// before it corrects more than it tilts, and on a trial of a few minutes
+/// that start decides the error.
+pub(crate) fn run_streaming(
     input: &TwoSensorInput,
     params: &WristParams,
     history: &[UnitEvidence; 2],
@@ -93,25 +88,11 @@ pub fn run_streaming_with_history(
     }
 }
 
-/// The offline form, the axes fitted from the nominal mounting (`best`).
-pub fn run(input: &TwoSensorInput, params: &WristParams) -> AngleSeries {
-    run_with_axes(input, params, AxisSearch::Nominal).0
-}
-
-/// The offline form with the chosen axis fit; also the fit (`None` when
-/// not searched or the trial is empty).
-pub fn run_with_axes(
-    input: &TwoSensorInput,
-    params: &WristParams,
-    search: AxisSearch,
-) -> (AngleSeries, Option<AxisEstimate>) {
-    run_with_history(input, params, search, &Default::default())
-}
-
-/// The offline form, each sensor corrected by what this trial and earlier
-/// trials of the same unit ([hand, forearm], [`unit_evidence`]) show of
-/// its errors.
-pub fn run_with_history(
+/// The offline form with the chosen axis fit, each sensor corrected by
+/// what this trial and earlier trials of the same unit ([hand, forearm],
+/// [`unit_evidence`]) show of its errors; also the fit (`None` when not
+/// searched or the trial is empty).
+pub(crate) fn run(
     input: &TwoSensorInput,
     params: &WristParams,
     search: AxisSearch,
@@ -120,15 +101,11 @@ pub fn run_with_history(
     if input.hand.is_empty() || input.forearm.is_empty() {
         return (AngleSeries::default(), None);
     }
-    let calibrations = if params.self_calibrate {
-        let mut evidence = unit_evidence(input, params);
-        for (own, earlier) in evidence.iter_mut().zip(history) {
-            own.merge(earlier);
-        }
-        evidence.map(|e| e.calibration())
-    } else {
-        [SelfCalibration::default(); 2]
-    };
+    let mut evidence = unit_evidence(input, params);
+    for (own, earlier) in evidence.iter_mut().zip(history) {
+        own.merge(earlier);
+    }
+    let calibrations = evidence.map(|e| e.calibration());
     let (forward_pairs, backward_pairs) = paired_passes(input, params, &calibrations);
     let hinge = fit_hinge(&forward_pairs);
     if search != AxisSearch::None && hinge.is_hinge() {

@@ -59,9 +59,6 @@ pub struct WristParams {
     /// The time over which confidence returns after the start, a gap or a
     /// saturation, s.
     pub settle_s: f64,
-    /// Fit each unit's accelerometer and gyroscope errors from the trial's
-    /// own motion ([`super::selfcal`]).
-    pub self_calibrate: bool,
 }
 
 impl Default for WristParams {
@@ -87,7 +84,6 @@ impl Default for WristParams {
             forearm_wait_s: 0.1,
             declip_max_s: 0.12,
             settle_s: 2.0,
-            self_calibrate: true,
         }
     }
 }

@@ -97,16 +97,6 @@ pub fn twist_rad(rotation: DQuat, axis: DVec3) -> f64 {
     crate::angles::wrap_180(turn.to_degrees()).to_radians()
 }
 
-/// A unit vector at right angles to `axis`, nearest `hint` (any, where `hint` lies along it).
-pub fn across_axis(axis: DVec3, hint: DVec3) -> DVec3 {
-    let v = hint - axis * hint.dot(axis);
-    if v.length() < 1e-6 {
-        axis.any_orthonormal_vector()
-    } else {
-        v.normalize()
-    }
-}
-
 /// The confidence, 0 to 1, of a heading offset whose variance is
 /// `variance` (rad²): 0.5 where its standard deviation is
 /// [`CONFIDENT_HEADING_DEG`].

@@ -26,8 +26,7 @@ const DEG: f64 = core::f64::consts::PI / 180.0;
 
 mod heading;
 pub use heading::{
-    across_axis, drift_variance, heading_confidence, smooth, twist_rad, HeadingFilter, HeadingStep,
-    CONFIDENT_HEADING_DEG,
+    drift_variance, heading_confidence, smooth, twist_rad, HeadingFilter, HeadingStep,
 };
 
 /// Within this angle of vertical, the axis does not show the heading, deg.

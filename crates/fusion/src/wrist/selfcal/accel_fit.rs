@@ -272,7 +272,8 @@ impl PoseCells {
         new
     }
 
-    pub fn len(&self) -> usize {
+    #[cfg(test)]
+    fn len(&self) -> usize {
         self.cells.len()
     }
 
@@ -284,10 +285,6 @@ impl PoseCells {
             cell.weights += theirs.weights;
             cell.best_sd_g = cell.best_sd_g.min(theirs.best_sd_g);
         }
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.cells.is_empty()
     }
 
     /// Each cell's pose.

@@ -1,11 +1,14 @@
+//! # jointlab-score
+//!
 //! Scoring a method's output against a ground truth, as the accuracy
 //! benchmark reports it: RMSE, maximum error, RMSE with the median offset
 //! removed (real sensors are never mounted exactly parallel), and for step
 //! tests the readings on each plateau against its set angle (the thesis's
 //! tables 6.1, 6.2, 6.4 and 6.6).
 
-use crate::output::AngleSample;
-use alloc::vec::Vec;
+#![forbid(unsafe_code)]
+
+use jointlab_fusion::AngleSample;
 
 /// One truth sample on the contract's time base.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -129,14 +132,14 @@ pub fn score(output: &[AngleSample], truth: &[TruthSample], min_plateau_s: f64) 
         return scores;
     }
     let n = errors.len() as f64;
-    scores.rmse_deg = libm::sqrt(errors.iter().map(|e| e * e).sum::<f64>() / n);
+    scores.rmse_deg = (errors.iter().map(|e| e * e).sum::<f64>() / n).sqrt();
     scores.max_error_deg = errors.iter().map(|e| e.abs()).fold(0.0, f64::max);
     let mut sorted = errors.clone();
     sorted.sort_by(f64::total_cmp);
     scores.median_offset_deg = sorted[sorted.len() / 2];
     let m = scores.median_offset_deg;
     scores.rmse_offset_free_deg =
-        libm::sqrt(errors.iter().map(|e| (e - m) * (e - m)).sum::<f64>() / n);
+        (errors.iter().map(|e| (e - m) * (e - m)).sum::<f64>() / n).sqrt();
     if min_plateau_s > 0.0 {
         scores.plateaus = plateaus(truth, min_plateau_s)
             .into_iter()
