@@ -40,6 +40,39 @@ pub struct Quality {
     pub identifying: bool,
 }
 
+impl Quality {
+    /// Both sensors' flags as the pair's: at rest where both are;
+    /// disturbed, gapped, saturated, unobserved or identifying where either
+    /// is; the confidences multiplied.
+    pub fn of_pair(hand: &Quality, forearm: &Quality) -> Quality {
+        Quality {
+            rest: hand.rest && forearm.rest,
+            disturbance: hand.disturbance || forearm.disturbance,
+            gap: hand.gap || forearm.gap,
+            saturation: hand.saturation || forearm.saturation,
+            confidence: hand.confidence * forearm.confidence,
+            heading_unobserved: hand.heading_unobserved || forearm.heading_unobserved,
+            identifying: hand.identifying || forearm.identifying,
+        }
+    }
+
+    /// The same flags, the confidence multiplied by `factor` (0 to 1).
+    pub fn times_confidence(self, factor: f64) -> Quality {
+        Quality {
+            confidence: self.confidence * factor,
+            ..self
+        }
+    }
+}
+
+/// One output of a wrist method: the angles of a hand sample and what is
+/// known of them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WristSample {
+    pub angle: AngleSample,
+    pub quality: Quality,
+}
+
 /// One thing a method could not tell from a recording, said in words
 /// ([`Caveat::sentence`]) wherever the recording's angles appear.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -144,4 +177,33 @@ pub struct AngleSeries {
     pub quality: Vec<Quality>,
     /// What the method could not tell from the recording.
     pub caveats: Caveats,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sensor(rest: bool, trouble: bool, confidence: f64) -> Quality {
+        Quality {
+            rest,
+            disturbance: trouble,
+            gap: trouble,
+            saturation: trouble,
+            confidence,
+            heading_unobserved: false,
+            identifying: false,
+        }
+    }
+
+    #[test]
+    fn a_pair_rests_where_both_do_and_is_troubled_where_either_is() {
+        let calm = sensor(true, false, 0.5);
+        let knocked = sensor(false, true, 0.8);
+        let pair = Quality::of_pair(&calm, &knocked);
+        assert!(!pair.rest && pair.disturbance && pair.gap && pair.saturation);
+        assert_eq!(pair.confidence, 0.4);
+        let both_calm = Quality::of_pair(&calm, &calm).times_confidence(0.5);
+        assert!(both_calm.rest && !both_calm.disturbance && !both_calm.gap);
+        assert_eq!(both_calm.confidence, 0.125);
+    }
 }

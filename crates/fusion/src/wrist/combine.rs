@@ -8,10 +8,9 @@
 use super::heading::HeadingTracker;
 use super::mounting::Mounting;
 use super::sensor::SensorEstimate;
-use super::stream::WristSample;
 use super::WristParams;
 use crate::angles::{decompose, Unwrapper};
-use crate::output::{AngleSample, Quality};
+use crate::output::{AngleSample, Quality, WristSample};
 use glam::{DQuat, DVec3};
 
 /// The forearm at a hand sample's instant (interpolated or carried).
@@ -21,11 +20,8 @@ pub struct ForearmAt {
     pub orientation: DQuat,
     /// Angular rate with the bias removed, sensor frame, rad/s.
     pub rate_rad_s: DVec3,
-    pub rest: bool,
-    pub disturbed: bool,
-    pub saturated: bool,
-    pub gap: bool,
-    pub confidence: f64,
+    /// The forearm sensor's flags at that instant.
+    pub quality: Quality,
 }
 
 impl ForearmAt {
@@ -34,11 +30,7 @@ impl ForearmAt {
         Self {
             orientation,
             rate_rad_s: e.rate_rad_s,
-            rest: e.rest,
-            disturbed: e.disturbed,
-            saturated: e.saturated,
-            gap: e.gap,
-            confidence: e.confidence,
+            quality: e.quality,
         }
     }
 
@@ -46,9 +38,9 @@ impl ForearmAt {
     pub fn between(a: &SensorEstimate, b: &SensorEstimate, f: f64) -> Self {
         let mut at = Self::from_estimate(b, a.orientation.slerp(b.orientation, f));
         at.rate_rad_s = a.rate_rad_s.lerp(b.rate_rad_s, f);
-        at.saturated |= a.saturated;
-        at.rest &= a.rest;
-        at.confidence = at.confidence.min(a.confidence);
+        at.quality.saturation |= a.quality.saturation;
+        at.quality.rest &= a.quality.rest;
+        at.quality.confidence = at.quality.confidence.min(a.quality.confidence);
         at
     }
 }
@@ -113,15 +105,8 @@ impl Combiner {
                 flexion_deg: self.flexion.unwrap(angles.flexion_deg),
                 deviation_deg: angles.deviation_deg,
             },
-            quality: Quality {
-                rest: hand.rest && forearm.rest,
-                disturbance: hand.disturbed || forearm.disturbed,
-                gap: hand.gap || forearm.gap,
-                saturation: hand.saturated || forearm.saturated,
-                confidence: hand.confidence * forearm.confidence * self.heading.confidence(),
-                heading_unobserved: false,
-                identifying: false,
-            },
+            quality: Quality::of_pair(&hand.quality, &forearm.quality)
+                .times_confidence(self.heading.confidence()),
         }
     }
 }

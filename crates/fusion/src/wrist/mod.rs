@@ -43,8 +43,10 @@ pub use offline::{unit_evidence, AxisSearch};
 pub use params::WristParams;
 pub use selfcal::{SelfCalibration, UnitEvidence};
 pub use sensor::{track_series, SensorEstimate};
-pub use stream::{WristSample, WristStream};
+pub use stream::WristStream;
 pub use watch::JointModel;
+
+pub use crate::output::WristSample;
 
 pub(crate) use offline::{run, run_streaming};
 

@@ -23,13 +23,14 @@ use super::hinge::{self, HeadingFilter, HeadingStep, HingeAxes, HingeFit, HingeS
 use super::mounting::Mounting;
 use super::selfcal::{SelfCalibration, UnitEvidence};
 use super::sensor::{SensorEstimate, SensorTracker};
-use super::stream::{WristSample, WristStream};
+use super::stream::WristStream;
 use super::watch::NOMINAL_WITHIN_DEG;
 use super::WristParams;
 use crate::angles::wrap_180;
 use crate::input::{SensorSeries, StreamSample, TwoSensorInput};
 use crate::output::{
-    AngleSample, AngleSeries, Caveats, Quality, UNIDENTIFIED_CONFIDENCE, ZERO_UNKNOWN_CONFIDENCE,
+    AngleSample, AngleSeries, Caveats, Quality, WristSample, UNIDENTIFIED_CONFIDENCE,
+    ZERO_UNKNOWN_CONFIDENCE,
 };
 use crate::vqf::VqfParams;
 use alloc::vec::Vec;
@@ -355,7 +356,9 @@ fn hinge_pass(
                 .count();
             let confidence = |k: usize| {
                 let (h, f) = &pairs[k];
-                h.confidence * f.confidence * hinge::heading_confidence(variance_at(k))
+                h.quality.confidence
+                    * f.quality.confidence
+                    * hinge::heading_confidence(variance_at(k))
             };
             (0..span)
                 .max_by(|&a, &b| confidence(a).total_cmp(&confidence(b)))
@@ -377,15 +380,9 @@ fn hinge_pass(
                     deviation_deg: 0.0,
                 },
                 quality: Quality {
-                    rest: h.rest && f.rest,
-                    disturbance: h.disturbed || f.disturbed,
-                    gap: h.gap || f.gap,
-                    saturation: h.saturated || f.saturated,
-                    confidence: h.confidence
-                        * f.confidence
-                        * hinge::heading_confidence(variance_at(k)),
                     heading_unobserved: (f.orientation * axes.forearm).z.abs() >= vertical_z,
-                    identifying: false,
+                    ..Quality::of_pair(&h.quality, &f.quality)
+                        .times_confidence(hinge::heading_confidence(variance_at(k)))
                 },
             }
         })

@@ -8,6 +8,7 @@ use super::declip::{Declipper, Timed};
 use super::selfcal::SelfCalibration;
 use super::WristParams;
 use crate::input::{SensorSeries, StreamSample};
+use crate::output::Quality;
 use crate::vqf::{Vqf, STANDARD_GRAVITY_M_S2};
 use alloc::vec::Vec;
 use glam::{DQuat, DVec3};
@@ -30,13 +31,10 @@ pub struct SensorEstimate {
     pub orientation: DQuat,
     /// Angular rate with the bias removed, sensor frame, rad/s.
     pub rate_rad_s: DVec3,
-    pub rest: bool,
-    pub disturbed: bool,
-    pub saturated: bool,
-    /// Packets were missing just before this sample.
-    pub gap: bool,
-    /// 0 to 1: how settled the estimator is.
-    pub confidence: f64,
+    /// The sample's flags, this sensor's alone (never identifying nor
+    /// heading-unobserved): `gap` where packets were missing just before
+    /// it, `confidence` how settled the estimator is.
+    pub quality: Quality,
 }
 
 impl SensorEstimate {
@@ -266,11 +264,15 @@ impl SensorTracker {
             aligned_ms: s.aligned_ms,
             orientation: vqf.quat_6d(),
             rate_rad_s: gyr - vqf.bias_estimate().0,
-            rest: vqf.rest_detected(),
-            disturbed,
-            saturated: t.saturated,
-            gap,
-            confidence,
+            quality: Quality {
+                rest: vqf.rest_detected(),
+                disturbance: disturbed,
+                gap,
+                saturation: t.saturated,
+                confidence,
+                heading_unobserved: false,
+                identifying: false,
+            },
         };
         self.latest = Some(estimate);
         estimate

@@ -13,19 +13,10 @@ use super::sensor::{SensorEstimate, SensorTracker};
 use super::watch::{JointModel, ModelWatch, IDENTIFYING_CONFIDENCE};
 use super::WristParams;
 use crate::input::StreamSample;
-use crate::output::{
-    AngleSample, Caveats, Quality, UNIDENTIFIED_CONFIDENCE, ZERO_UNKNOWN_CONFIDENCE,
-};
+use crate::output::{Caveats, WristSample, UNIDENTIFIED_CONFIDENCE, ZERO_UNKNOWN_CONFIDENCE};
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
 use glam::DQuat;
-
-/// One output: the angles of a hand sample and what is known of them.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WristSample {
-    pub angle: AngleSample,
-    pub quality: Quality,
-}
 
 /// Forearm estimates kept for pairing.
 const FOREARM_KEPT: usize = 256;
@@ -198,8 +189,9 @@ impl WristStream {
                     if let Some(reading) = self.watch.hinge_reading(&hand, &forearm) {
                         sample.angle.flexion_deg = reading.flexion_deg;
                         sample.angle.deviation_deg = 0.0;
-                        sample.quality.confidence =
-                            hand.confidence * forearm.confidence * reading.heading_confidence;
+                        sample.quality.confidence = hand.quality.confidence
+                            * forearm.quality.confidence
+                            * reading.heading_confidence;
                         sample.quality.heading_unobserved = reading.heading_unobserved;
                     }
                 }
@@ -276,7 +268,7 @@ impl WristStream {
                 let turn = last.rate_rad_s * ahead_s;
                 let orientation = (last.orientation * DQuat::from_scaled_axis(turn)).normalize();
                 let mut at = ForearmAt::from_estimate(last, orientation);
-                at.gap |=
+                at.quality.gap |=
                     t - last.aligned_ms > self.params.gap_intervals * self.forearm.interval_ms();
                 Some(at)
             }

@@ -58,7 +58,7 @@ impl HingeSample {
             hand: hand.orientation,
             forearm_rate: forearm.rate_rad_s,
             hand_rate: hand.rate_rad_s,
-            tilts_trusted: !hand.disturbed && !forearm.disturbed,
+            tilts_trusted: !hand.quality.disturbance && !forearm.quality.disturbance,
         }
     }
 }
