@@ -6,7 +6,7 @@
 use alloc::string::String;
 use alloc::vec::Vec;
 use core::fmt;
-use jointlab_protocol::recording::Recording;
+use jointlab_protocol::recording::{key, Recording};
 use jointlab_protocol::{ClockFit, Scale, SensorId, StreamTracker};
 
 /// Where a sensor of the pair is worn.
@@ -20,8 +20,8 @@ impl Role {
     /// The word the formats and the messages use: `hand`, `forearm`.
     pub fn as_str(self) -> &'static str {
         match self {
-            Role::Hand => "hand",
-            Role::Forearm => "forearm",
+            Role::Hand => key::HAND,
+            Role::Forearm => key::FOREARM,
         }
     }
 }

@@ -31,7 +31,7 @@ pub struct ImuModel {
     /// Standard deviation of each cross-axis coupling, fraction (datasheet: ±2 %).
     pub cross_axis_sigma: f64,
     /// Standard deviation of the accelerometer's common gain error, every
-    /// axis alike, fraction (real units: the two OpenAXES sensors read 4 %
+    /// axis alike, fraction (real units: the two OpenAXES sensors read 4.5 %
     /// low in every pose).
     pub accel_gain_sigma: f64,
     /// Zero-rate offset random walk, deg/s/sqrt(s) (temperature and ageing drift).
@@ -379,6 +379,43 @@ mod tests {
             (sigma / expected - 1.0).abs() < 0.2,
             "{sigma} vs {expected}"
         );
+    }
+
+    #[test]
+    fn the_accelerometer_gain_is_drawn_last_with_its_spread() {
+        let model = ImuModel {
+            scale_error_sigma: 0.0,
+            cross_axis_sigma: 0.0,
+            accel_gain_sigma: 0.04,
+            ..ImuModel::TYPICAL
+        };
+        let without = ImuModel {
+            accel_gain_sigma: 0.0,
+            ..model
+        };
+        let gains: Vec<f64> = (0..2000)
+            .map(|k| {
+                let unit = ImuUnit::draw(&model, &mut SimRng::new(k, 1));
+                let plain = ImuUnit::draw(&without, &mut SimRng::new(k, 1));
+                // The other errors are those of the model without a gain.
+                assert_eq!(unit.gyro_offset_dps, plain.gyro_offset_dps);
+                assert_eq!(unit.accel_offset_g, plain.accel_offset_g);
+                assert_eq!(unit.gyro_matrix, plain.gyro_matrix);
+                assert_eq!(plain.accel_matrix, DMat3::IDENTITY);
+                // Every axis alike: the matrix is the gain times identity.
+                let gain = unit.accel_matrix.x_axis.x;
+                assert!((unit.accel_matrix - DMat3::IDENTITY * gain)
+                    .to_cols_array()
+                    .iter()
+                    .all(|v| v.abs() < 1e-15));
+                gain
+            })
+            .collect();
+        let mean = gains.iter().sum::<f64>() / gains.len() as f64;
+        let sd =
+            (gains.iter().map(|g| (g - mean).powi(2)).sum::<f64>() / gains.len() as f64).sqrt();
+        assert!((mean - 1.0).abs() < 0.004, "mean gain {mean}");
+        assert!((sd - 0.04).abs() < 0.004, "gain spread {sd}");
     }
 
     #[test]

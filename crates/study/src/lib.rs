@@ -12,6 +12,7 @@
 //! | [`assemble`] | a stored trial back into a [`Recording`](jointlab_protocol::recording::Recording) |
 //! | [`process`] | a trial through a fusion method: its angles and range of motion |
 //! | [`rom`] | the range-of-motion summary of an angle series |
+//! | [`side`] | the arm a patient has affected and the wrist a trial measured |
 //! | [`selection`] | the part of a trial that counts (its trim) |
 //! | [`trial_protocol`] | a trial type's instruction, countdown and automatic stop |
 //! | [`units`] | each sensor's unit history: what its finished trials showed of its errors |
@@ -35,6 +36,7 @@ pub mod recorder;
 pub mod rom;
 pub mod roster;
 pub mod selection;
+pub mod side;
 pub mod trial_protocol;
 pub mod units;
 pub mod visit;

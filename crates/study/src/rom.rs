@@ -1,6 +1,6 @@
 //! The range-of-motion summary of a trial, in both planes.
 
-use crate::model::WristSide;
+use crate::side::WristSide;
 use jointlab_fusion::AngleSeries;
 use serde::{Deserialize, Serialize};
 

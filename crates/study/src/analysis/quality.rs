@@ -3,7 +3,7 @@
 
 use super::clock;
 use crate::model::Trial;
-use jointlab_fusion::{AngleSeries, Caveat, SensorSeries, TwoSensorInput};
+use jointlab_fusion::{AngleSeries, Caveat, Role, SensorSeries, TwoSensorInput};
 
 /// Counts at or beyond this magnitude are taken as a saturated gyroscope.
 pub const SATURATION_COUNTS: f64 = 32_700.0;
@@ -120,7 +120,7 @@ pub fn flags(trial: Option<&Trial>, input: &TwoSensorInput, series: &AngleSeries
             }
         }
     };
-    for (role, s) in [("hand", &input.hand), ("forearm", &input.forearm)] {
+    for (role, s) in [(Role::Hand, &input.hand), (Role::Forearm, &input.forearm)] {
         for (k, pair) in s.timestamp_ms.windows(2).enumerate() {
             let gap = pair[1] - pair[0];
             if gap > GAP_REPORTED_MS {
