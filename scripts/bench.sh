@@ -10,6 +10,8 @@
 #   scripts/bench.sh first-load [DIST...]
 #                               each build's wasm size and first render time
 #                               with the CPU slowed 4 times, in turns
+#   scripts/bench.sh memory     the bytes `angles` and `summary` hold per
+#                               two-sensor sample (goal: at most 100)
 # Figures go to standard output; docs/performance.md and docs/accuracy.md
 # quote them with the command that gave each.
 set -euo pipefail
@@ -46,6 +48,36 @@ if [ "${1:-}" = first-load ]; then
   [ $# -gt 0 ] || trunk build --release
   echo "== the first visit: wasm size and first render (scripts/dev/first-load.mjs)"
   node scripts/dev/first-load.mjs "$@"
+  exit 0
+fi
+
+if [ "${1:-}" = memory ]; then
+  # The peak resident memory of each command on the simulator's session cut
+  # at 10 and at 30 minutes: the difference over the difference in hand
+  # samples is what one more two-sensor sample costs, free of the fixed
+  # part (the program, the libraries, buffers).
+  cargo build --release --quiet --locked -p jointlab-cli
+  work=$(mktemp -d)
+  trap 'rm -rf "$work"' EXIT
+  declare -A hands
+  for minutes in 10 30; do
+    target/release/jointlab simulate --scenario session-60min --duration $((minutes * 60)) -o "$work/$minutes" >/dev/null 2>&1
+    hands[$minutes]=$(awk -F, '$2 == "11"' "$work/$minutes/session-60min.rec.csv" | wc -l)
+    rm "$work/$minutes/session-60min.truth.csv"
+  done
+  echo "== memory per two-sensor sample (peak RSS, /usr/bin/time; ${hands[10]} and ${hands[30]} hand samples)"
+  for command in angles summary; do
+    declare -A rss
+    for minutes in 10 30; do
+      case $command in
+        angles) run=(target/release/jointlab angles "$work/$minutes/session-60min.rec.csv" -o "$work/out.csv") ;;
+        summary) run=(target/release/jointlab summary "$work/$minutes" --jobs 1 -o "$work/out.csv") ;;
+      esac
+      rss[$minutes]=$(/usr/bin/time -f %M "${run[@]}" 2>&1 >/dev/null | tail -1)
+    done
+    per=$(( (rss[30] - rss[10]) * 1024 / (hands[30] - hands[10]) ))
+    echo "$command: ${rss[10]} KiB at 10 min, ${rss[30]} KiB at 30 min: $per bytes per two-sensor sample"
+  done
   exit 0
 fi
 

@@ -59,6 +59,8 @@ pub fn run(args: &Args) -> Result<()> {
         None => Default::default(),
     };
     leave_calibrated_sensors(&mut history, &recording, roles);
+    // The rows are in `input` now, in units: only it is kept while the method runs.
+    drop(recording);
     let options = RunOptions {
         calibration,
         history,

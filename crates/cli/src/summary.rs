@@ -116,14 +116,17 @@ fn summarise(
             pooled(found, [roles.hand, roles.forearm], Some(k))
         });
         leave_calibrated_sensors(&mut units, &recording, roles);
+        let selection = Selection::of(&recording.metadata)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        let stats = jointlab_protocol::summary::sensor_stats(&recording);
+        // The rows are in `input` now, in units: only it is kept while the method runs.
+        drop(recording);
         let options = RunOptions {
             calibration,
             history: units,
             axes: None,
         };
         let series = method.run(&input, &options);
-        let selection = Selection::of(&recording.metadata)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
         let series = match selection {
             Some(s) => {
                 row.set("selection_s", s.value());
@@ -132,7 +135,6 @@ fn summarise(
             None => series,
         };
         let report = TrialReport::new(None, &input, &series, method, params);
-        let stats = jointlab_protocol::summary::sensor_stats(&recording);
         let (packets, lost) = stats
             .iter()
             .fold((0, 0), |(p, l), (_, s)| (p + s.packets, l + s.lost));

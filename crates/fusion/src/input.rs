@@ -202,8 +202,13 @@ impl TwoSensorInput {
         let all_host = recording.rows.iter().all(|r| r.host_ms.is_some());
         let series = |id: SensorId| {
             let mut tracker = StreamTracker::new();
+            // Sized once: a grown vector holds up to twice what it needs.
+            let n = recording.rows.iter().filter(|r| r.packet.id == id).count();
             let mut s = SensorSeries {
                 id: Some(id),
+                timestamp_ms: Vec::with_capacity(n),
+                accel_g: Vec::with_capacity(n),
+                gyro_dps: Vec::with_capacity(n),
                 ..SensorSeries::default()
             };
             let mut pairs = Vec::new();

@@ -171,7 +171,9 @@ pub(crate) fn run(
     let primed =
         fit.is_some_and(|f| f.identified) && (search == AxisSearch::Any || caveats.sign_unknown);
     let forward = combine_all(&forward_pairs, params, mounting, primed);
+    drop(forward_pairs);
     let mut backward = combine_all(&backward_pairs, params, mounting, primed);
+    drop(backward_pairs);
     backward.reverse();
     let mut series = blend(&forward, &backward);
     caveats.zero_unknown = !caveats.sign_unknown && !mounting.zero_known();
@@ -414,6 +416,8 @@ fn paired_passes(
         Direction::Backward,
         Some(end_biases.map(|b| -b)),
     );
+    // A pass keeps its pairs alone (the hand's estimates are paired as
+    // they come, the forearm's dropped after): a trial's memory is its pairs.
     let forward = sensor_pass(
         input,
         params,
@@ -421,7 +425,7 @@ fn paired_passes(
         Direction::Forward,
         Some(backward.biases.map(|b| -b)),
     );
-    (forward.pairs(), backward.pairs())
+    (forward.pairs, backward.pairs)
 }
 
 /// The two passes blended by confidence.
@@ -449,45 +453,45 @@ fn blend(forward: &[WristSample], backward: &[WristSample]) -> AngleSeries {
     series
 }
 
-/// Both sensors' estimates from one pass, each in its own time order.
+/// One pass: each hand estimate paired with the forearm at its instant,
+/// in the pass's time order.
 struct SensorPass {
-    hand: Vec<SensorEstimate>,
-    forearm: Vec<SensorEstimate>,
+    pairs: Vec<(SensorEstimate, ForearmAt)>,
     /// [hand, forearm] biases at the pass's end, rad/s (pass time direction).
     biases: [DVec3; 2],
 }
 
-impl SensorPass {
-    /// The forearm at each hand estimate (interpolated between the
-    /// estimates around it on the common time base; held at the ends).
-    fn pairs(&self) -> Vec<(SensorEstimate, ForearmAt)> {
-        let forearm = &self.forearm;
-        let mut next = 0;
-        self.hand
-            .iter()
-            .map(|h| {
-                while next < forearm.len() && forearm[next].aligned_ms < h.aligned_ms {
-                    next += 1;
-                }
-                let at = match next {
-                    0 => ForearmAt::from_estimate(&forearm[0], forearm[0].orientation),
-                    _ if next == forearm.len() => {
-                        let last = &forearm[next - 1];
-                        ForearmAt::from_estimate(last, last.orientation)
-                    }
-                    _ => {
-                        let (a, b) = (&forearm[next - 1], &forearm[next]);
-                        let f = if b.aligned_ms > a.aligned_ms {
-                            (h.aligned_ms - a.aligned_ms) / (b.aligned_ms - a.aligned_ms)
-                        } else {
-                            1.0
-                        };
-                        ForearmAt::between(a, b, f)
-                    }
+/// Pairs each hand estimate, as the hand's estimator gives them, with the
+/// forearm at its instant: interpolated between the forearm estimates
+/// around it on the common time base, held at the ends.
+struct Pairer<'a> {
+    forearm: &'a [SensorEstimate],
+    next: usize,
+}
+
+impl Pairer<'_> {
+    fn pair(&mut self, h: SensorEstimate) -> (SensorEstimate, ForearmAt) {
+        let forearm = self.forearm;
+        while self.next < forearm.len() && forearm[self.next].aligned_ms < h.aligned_ms {
+            self.next += 1;
+        }
+        let at = match self.next {
+            0 => ForearmAt::from_estimate(&forearm[0], forearm[0].orientation),
+            next if next == forearm.len() => {
+                let last = &forearm[next - 1];
+                ForearmAt::from_estimate(last, last.orientation)
+            }
+            next => {
+                let (a, b) = (&forearm[next - 1], &forearm[next]);
+                let f = if b.aligned_ms > a.aligned_ms {
+                    (h.aligned_ms - a.aligned_ms) / (b.aligned_ms - a.aligned_ms)
+                } else {
+                    1.0
                 };
-                (*h, at)
-            })
-            .collect()
+                ForearmAt::between(a, b, f)
+            }
+        };
+        (h, at)
     }
 }
 
@@ -513,43 +517,62 @@ fn sensor_pass(
 ) -> SensorPass {
     let clip_dps = super::gyro_clip_dps(&input.scale);
     let times: Vec<f64> = input.hand_time_s().collect();
-    let run = |series: &SensorSeries,
-               calibration: SelfCalibration,
-               initial: Option<DVec3>,
-               times: Option<&[f64]>| {
-        let mut tracker = SensorTracker::new(*params, clip_dps).with_calibration(calibration);
-        if let Some(bias) = initial {
-            tracker = tracker.with_initial_bias(bias);
+    let tracker = |calibration: SelfCalibration, initial: Option<DVec3>| {
+        let tracker = SensorTracker::new(*params, clip_dps).with_calibration(calibration);
+        match initial {
+            Some(bias) => tracker.with_initial_bias(bias),
+            None => tracker,
         }
-        let mut out = Vec::with_capacity(series.len());
-        let mut feed = |k: usize| {
-            let time_s = times.map_or(0.0, |t| t[k]);
-            tracker.push(take(series, k, direction), time_s, &mut |e| out.push(e));
-        };
-        match direction {
-            Direction::Forward => (0..series.len()).for_each(&mut feed),
-            Direction::Backward => (0..series.len()).rev().for_each(&mut feed),
-        }
-        tracker.flush(&mut |e| out.push(e));
-        (out, tracker.bias_rad_s())
     };
-    let (hand, hand_bias) = run(
-        &input.hand,
-        calibrations[0],
-        initial_biases.map(|b| b[0]),
-        Some(&times),
-    );
-    let (forearm, forearm_bias) = run(
+    // The forearm's estimates are kept; the hand's are paired as they come.
+    let mut forearm_tracker = tracker(calibrations[1], initial_biases.map(|b| b[1]));
+    let mut forearm = Vec::with_capacity(input.forearm.len());
+    track_pass(
         &input.forearm,
-        calibrations[1],
-        initial_biases.map(|b| b[1]),
+        &mut forearm_tracker,
         None,
+        direction,
+        &mut |e| forearm.push(e),
     );
-    SensorPass {
-        hand,
-        forearm,
-        biases: [hand_bias, forearm_bias],
+    let mut hand_tracker = tracker(calibrations[0], initial_biases.map(|b| b[0]));
+    let mut pairs = Vec::with_capacity(input.hand.len());
+    if !forearm.is_empty() {
+        let mut pairer = Pairer {
+            forearm: &forearm,
+            next: 0,
+        };
+        track_pass(
+            &input.hand,
+            &mut hand_tracker,
+            Some(&times),
+            direction,
+            &mut |e| pairs.push(pairer.pair(e)),
+        );
     }
+    SensorPass {
+        pairs,
+        biases: [hand_tracker.bias_rad_s(), forearm_tracker.bias_rad_s()],
+    }
+}
+
+/// Each sample of `series` in the pass's order through `tracker` (the
+/// hand's with its output times), every estimate to `emit`.
+fn track_pass(
+    series: &SensorSeries,
+    tracker: &mut SensorTracker,
+    times: Option<&[f64]>,
+    direction: Direction,
+    emit: &mut impl FnMut(SensorEstimate),
+) {
+    let mut feed = |k: usize| {
+        let time_s = times.map_or(0.0, |t| t[k]);
+        tracker.push(take(series, k, direction), time_s, emit);
+    };
+    match direction {
+        Direction::Forward => (0..series.len()).for_each(&mut feed),
+        Direction::Backward => (0..series.len()).rev().for_each(&mut feed),
+    }
+    tracker.flush(emit);
 }
 
 /// The first pass needs only the biases at the trial's end: it runs over
