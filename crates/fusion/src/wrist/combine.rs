@@ -87,7 +87,15 @@ impl Combiner {
         self.heading.delta_rad()
     }
 
-    pub fn combine(&mut self, hand: &SensorEstimate, forearm: &ForearmAt) -> WristSample {
+    /// The heading alone, as [`Self::combine`] tracks it, for a caller
+    /// that needs no angle (the axis search): the pair's confidence.
+    pub fn track_heading(&mut self, hand: &SensorEstimate, forearm: &ForearmAt) -> f64 {
+        self.step_heading(hand, forearm);
+        hand.quality.confidence * forearm.quality.confidence * self.heading.confidence()
+    }
+
+    /// The pair in the joint's frames and the heading offset after it, rad.
+    fn step_heading(&mut self, hand: &SensorEstimate, forearm: &ForearmAt) -> (DQuat, DQuat, f64) {
         let dt_s = self
             .last_own_ms
             .map_or(0.0, |ms| ((hand.own_ms - ms) / 1000.0).abs());
@@ -97,6 +105,11 @@ impl Combiner {
         let delta = self
             .heading
             .update(forearm_joint, hand_joint, dt_s, self.params.heading_tau_s);
+        (forearm_joint, hand_joint, delta)
+    }
+
+    pub fn combine(&mut self, hand: &SensorEstimate, forearm: &ForearmAt) -> WristSample {
+        let (forearm_joint, hand_joint, delta) = self.step_heading(hand, forearm);
         let angles =
             decompose(forearm_joint.inverse() * DQuat::from_rotation_z(delta) * hand_joint);
         WristSample {

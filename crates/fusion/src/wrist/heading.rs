@@ -26,24 +26,34 @@ pub struct HeadingTracker {
     unobserved_s: f64,
 }
 
-/// The axial angle of `forearm^T Rz(delta) hand`, deg: [`crate::angles::decompose`]'s
-/// third angle, from the two matrix entries it needs (the hot path).
-fn axial_deg(forearm: DQuat, hand: DQuat, delta: f64) -> f64 {
-    let q = forearm.inverse() * DQuat::from_rotation_z(delta) * hand;
-    let (x, y, z, w) = (q.x, q.y, q.z, q.w);
-    // Row 1 of the rotation matrix: entries (1, 1) and (1, 2).
-    let m11 = 1.0 - 2.0 * (x * x + z * z);
-    let m12 = 2.0 * (y * z - w * x);
-    libm::atan2(-m12, m11).to_degrees()
+/// The axial angle of `forearm^T Rz(delta) hand`, deg
+/// ([`crate::angles::decompose`]'s third angle, from the two matrix entries
+/// it needs), and its slope in `delta`, deg per rad. The product is
+/// `cos(delta/2) P + sin(delta/2) Q` with `P = forearm^T hand` and
+/// `Q = forearm^T k hand` (`k` the unit quaternion about z), so both come
+/// from one sine and cosine and the entries' derivatives in closed form
+/// (the hot path: every sample of every pass and of the axis search).
+fn axial_and_slope(forearm: DQuat, hand: DQuat, delta: f64) -> (f64, f64) {
+    let turned_back = forearm.inverse();
+    let p = turned_back * hand;
+    let q = turned_back * (DQuat::from_xyzw(0.0, 0.0, 1.0, 0.0) * hand);
+    let (sin, cos) = libm::sincos(delta / 2.0);
+    let r = p * cos + q * sin;
+    let dr = (q * cos - p * sin) * 0.5;
+    // Row 1 of the rotation matrix: entries (1, 1) and (1, 2), and their derivatives.
+    let m11 = 1.0 - 2.0 * (r.x * r.x + r.z * r.z);
+    let m12 = 2.0 * (r.y * r.z - r.w * r.x);
+    let dm11 = -4.0 * (r.x * dr.x + r.z * dr.z);
+    let dm12 = 2.0 * (dr.y * r.z + r.y * dr.z - dr.w * r.x - r.w * dr.x);
+    // d atan2(y, x) = (x dy - y dx) / (x² + y²), with y = -m12 and x = m11.
+    let slope = (-m11 * dm12 + m12 * dm11) / (m11 * m11 + m12 * m12);
+    (libm::atan2(-m12, m11).to_degrees(), slope.to_degrees())
 }
 
 /// One Newton step towards zero axial angle and its weight; `None` where
 /// the pose does not constrain the heading.
 fn newton_step(forearm: DQuat, hand: DQuat, delta: f64) -> Option<(f64, f64)> {
-    let h = 1e-3;
-    let a = axial_deg(forearm, hand, delta);
-    let slope =
-        (axial_deg(forearm, hand, delta + h) - axial_deg(forearm, hand, delta - h)) / (2.0 * h);
+    let (a, slope) = axial_and_slope(forearm, hand, delta);
     if slope.abs() < MIN_SLOPE {
         return None;
     }
@@ -118,13 +128,21 @@ mod tests {
     }
 
     #[test]
-    fn the_fast_axial_angle_is_decomposes() {
+    fn the_fast_axial_angle_is_decomposes_and_its_slope_the_difference_quotients() {
         let forearm = DQuat::from_euler(glam::EulerRot::ZYX, 0.3, -0.7, 1.1);
         let hand = DQuat::from_euler(glam::EulerRot::XYZ, -0.2, 0.5, 2.0);
+        let axial = |delta: f64| {
+            decompose(forearm.inverse() * DQuat::from_rotation_z(delta) * hand).axial_deg
+        };
         for delta in [-2.0, 0.0, 0.4, 3.0] {
-            let full =
-                decompose(forearm.inverse() * DQuat::from_rotation_z(delta) * hand).axial_deg;
-            assert!((axial_deg(forearm, hand, delta) - full).abs() < 1e-9);
+            let (a, slope) = axial_and_slope(forearm, hand, delta);
+            assert!((a - axial(delta)).abs() < 1e-9);
+            let h = 1e-5;
+            let quotient = (axial(delta + h) - axial(delta - h)) / (2.0 * h);
+            assert!(
+                (slope - quotient).abs() < 1e-5 * quotient.abs().max(1.0),
+                "{slope} against {quotient}"
+            );
         }
     }
 }

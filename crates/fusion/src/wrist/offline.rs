@@ -694,8 +694,8 @@ fn axis_samples(
     let mut next_ms = f64::NEG_INFINITY;
     let mut samples = Vec::new();
     for (h, f) in pairs {
-        let out = combiner.combine(h, f);
-        if h.own_ms >= next_ms && out.quality.confidence > 0.5 {
+        let confidence = combiner.track_heading(h, f);
+        if h.own_ms >= next_ms && confidence > 0.5 {
             next_ms = h.own_ms + stride_ms;
             samples.push(AxisSample {
                 time_s: h.own_ms / 1000.0,
