@@ -679,8 +679,12 @@ fn primed_heading(
 const AXIS_FIT_STRIDE_MS: f64 = 100.0;
 /// The search from every direction first fits on samples this far apart.
 const AXIS_SEARCH_STRIDE_MS: f64 = 250.0;
-/// A second solution within this of the best one's residual makes it ambiguous, deg.
+/// The search's first fits track each candidate's heading on pairs this
+/// far apart, ms: the heading follows with a time constant of a second
+/// ([`WristParams::heading_tau_s`]), which 20 pairs a second resolve.
+const SCREEN_TRACK_MS: f64 = 50.0;
 const DEG: f64 = core::f64::consts::PI / 180.0;
+/// A second solution within this of the best one's residual makes it ambiguous, deg.
 const AMBIGUOUS_WITHIN_DEG: f64 = 0.3;
 
 /// Confident pairs, `stride_ms` apart, with the heading tracked under `mounting`.
@@ -728,10 +732,22 @@ fn search_axes(pairs: &[(SensorEstimate, ForearmAt)], params: &WristParams) -> A
         iterations: 8,
         ..AxisParams::default()
     };
+    let mut next_ms = f64::NEG_INFINITY;
+    let screen: Vec<(SensorEstimate, ForearmAt)> = pairs
+        .iter()
+        .filter(|(h, _)| {
+            let due = h.own_ms >= next_ms;
+            if due {
+                next_ms = h.own_ms + SCREEN_TRACK_MS;
+            }
+            due
+        })
+        .copied()
+        .collect();
     let mut fits: Vec<AxisEstimate> = candidate_mountings()
         .into_iter()
         .map(|start| {
-            let samples = axis_samples(pairs, params, start, AXIS_SEARCH_STRIDE_MS);
+            let samples = axis_samples(&screen, params, start, AXIS_SEARCH_STRIDE_MS);
             axes::estimate(&samples, start, &quick)
         })
         .collect();
