@@ -63,26 +63,56 @@ impl Scores {
 
 /// The scores of `output` or of its negation, whichever has the smaller
 /// offset-free RMSE: for methods that cannot know the flexion axis's sign
-/// (an unknown mounting).
+/// (an unknown mounting). Where the truth moves less than
+/// [`STILL_TRUTH_SD_DEG`] (a fixed angle), offset aside either sign fits
+/// it, and the smaller RMSE decides.
 pub fn score_either_sign(
     output: &[AngleSample],
     truth: &[TruthSample],
     min_plateau_s: f64,
 ) -> Scores {
+    either_sign(output, truth, min_plateau_s).0
+}
+
+/// [`score_either_sign`]'s scores and the sign it chose (1 or -1), so that
+/// a part of `output` can be read as the whole was.
+pub fn either_sign(
+    output: &[AngleSample],
+    truth: &[TruthSample],
+    min_plateau_s: f64,
+) -> (Scores, f64) {
     let as_is = score(output, truth, min_plateau_s);
-    let flipped: Vec<AngleSample> = output
+    let other = score(&negated(output), truth, min_plateau_s);
+    let flip = if standard_deviation(truth.iter().map(|t| t.flexion_deg)) < STILL_TRUTH_SD_DEG {
+        other.rmse_deg < as_is.rmse_deg
+    } else {
+        other.rmse_offset_free_deg < as_is.rmse_offset_free_deg
+    };
+    if flip {
+        (other, -1.0)
+    } else {
+        (as_is, 1.0)
+    }
+}
+
+/// A truth whose flexion's standard deviation is under this, deg, is
+/// still: it cannot tell a method's sign, offset aside.
+pub const STILL_TRUTH_SD_DEG: f64 = 1.0;
+
+fn standard_deviation(values: impl Iterator<Item = f64> + Clone) -> f64 {
+    let n = values.clone().count().max(1) as f64;
+    let mean = values.clone().sum::<f64>() / n;
+    (values.map(|v| (v - mean) * (v - mean)).sum::<f64>() / n).sqrt()
+}
+
+fn negated(output: &[AngleSample]) -> Vec<AngleSample> {
+    output
         .iter()
         .map(|a| AngleSample {
             flexion_deg: -a.flexion_deg,
             ..*a
         })
-        .collect();
-    let other = score(&flipped, truth, min_plateau_s);
-    if other.rmse_offset_free_deg < as_is.rmse_offset_free_deg {
-        other
-    } else {
-        as_is
-    }
+        .collect()
 }
 
 /// The RMSE, deg, over the first and over the last `window_s` of a long
@@ -201,6 +231,34 @@ mod tests {
             })
             .collect();
         (out, truth)
+    }
+
+    #[test]
+    fn either_sign_takes_the_negation_only_where_it_scores_better() {
+        // A moving truth: the negated output fits it, offset aside.
+        let truth: Vec<TruthSample> = (0..100)
+            .map(|k| TruthSample {
+                time_s: k as f64 * 0.01,
+                flexion_deg: k as f64,
+            })
+            .collect();
+        let negated: Vec<AngleSample> = truth
+            .iter()
+            .map(|t| AngleSample {
+                time_s: t.time_s,
+                flexion_deg: 5.0 - t.flexion_deg,
+                deviation_deg: 0.0,
+            })
+            .collect();
+        let (s, sign) = either_sign(&negated, &truth, 0.0);
+        assert_eq!(sign, -1.0);
+        assert!(s.rmse_offset_free_deg < 1e-9);
+        // A still truth: either sign fits offset aside, so the reading as
+        // it is, right but for noise, is kept.
+        let (out, still) = series(&[(0.0, 10.1), (0.01, 9.9), (0.02, 10.0), (0.03, 10.05)]);
+        let (s, sign) = either_sign(&out, &still, 0.0);
+        assert_eq!(sign, 1.0);
+        assert!(s.rmse_deg < 0.1, "{s:?}");
     }
 
     #[test]

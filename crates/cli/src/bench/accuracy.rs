@@ -13,7 +13,9 @@ use jointlab_fusion::{
 };
 use jointlab_protocol::recording::Recording;
 use jointlab_protocol::SensorId;
-use jointlab_score::{first_and_last_rmse_deg, score, score_either_sign, Scores, TruthSample};
+use jointlab_score::{
+    either_sign, first_and_last_rmse_deg, score, score_either_sign, Scores, TruthSample,
+};
 use jointlab_sim::imu::ImuUnit;
 use jointlab_sim::{Scenario, Simulator};
 use std::io::Read;
@@ -347,16 +349,12 @@ fn by_confidence(series: &AngleSeries, truth: &[TruthSample], sign_free: bool) -
     if series.quality.len() != series.samples.len() || series.quality.is_empty() {
         return "  |  |  |".to_owned();
     }
-    let whole = if sign_free {
-        score_either_sign(&series.samples, truth, 0.0)
-    } else {
-        score(&series.samples, truth, 0.0)
-    };
     // The sign the whole score chose, and its offset: each subset is read as the whole is.
-    let flipped = sign_free
-        && score(&series.samples, truth, 0.0).rmse_offset_free_deg
-            > whole.rmse_offset_free_deg + 1e-9;
-    let sign = if flipped { -1.0 } else { 1.0 };
+    let (whole, sign) = if sign_free {
+        either_sign(&series.samples, truth, 0.0)
+    } else {
+        (score(&series.samples, truth, 0.0), 1.0)
+    };
     let subset = |keep: &dyn Fn(f64) -> bool| {
         let samples: Vec<AngleSample> = series
             .samples
