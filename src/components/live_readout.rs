@@ -48,7 +48,9 @@ pub fn LiveReadout() -> impl IntoView {
         if lost.get().is_some() {
             String::new()
         } else {
-            quality().map(describe_quality).unwrap_or_default()
+            quality()
+                .map(|q| describe_quality(q, caveats.get().confidence_cap()))
+                .unwrap_or_default()
         }
     });
     let confidence = Memo::new(move |_| {
@@ -245,8 +247,10 @@ fn capitalised(text: &str) -> String {
         .map_or_else(String::new, |c| c.to_uppercase().chain(chars).collect())
 }
 
-/// The latest angle's quality in words: the confidence, and what lowers it.
-fn describe_quality(q: jointlab_fusion::Quality) -> String {
+/// The latest angle's quality in words: the confidence, and what lowers
+/// it; "settling" while it is under what the caveats allow (`cap`: an
+/// unknown zero or sign holds it at 70 % for good, which is no settling).
+fn describe_quality(q: jointlab_fusion::Quality, cap: f64) -> String {
     let mut notes = Vec::new();
     if q.saturation {
         notes.push("gyroscope saturated");
@@ -260,7 +264,11 @@ fn describe_quality(q: jointlab_fusion::Quality) -> String {
     if q.rest {
         notes.push("at rest");
     }
-    let settling = if q.confidence < 0.8 { ", settling" } else { "" };
+    let settling = if q.confidence < 0.8_f64.min(cap) - 1e-9 {
+        ", settling"
+    } else {
+        ""
+    };
     let mut text = format!("Confidence {:.0} %{settling}", q.confidence * 100.0);
     if !notes.is_empty() {
         text.push_str(" · ");

@@ -158,15 +158,30 @@ impl Caveats {
     pub fn any(&self) -> bool {
         self.iter().next().is_some()
     }
+
+    /// The highest confidence any sample may have under these caveats: an
+    /// unidentified mounting's angles may be far off; an unknown sign or
+    /// zero leaves the angle's changes right but the angle itself mirrored
+    /// or offset, so no sample counts as high.
+    pub fn confidence_cap(&self) -> f64 {
+        if self.mounting_not_identified {
+            UNIDENTIFIED_CONFIDENCE
+        } else if self.sign_unknown || self.zero_unknown {
+            ZERO_UNKNOWN_CONFIDENCE
+        } else {
+            1.0
+        }
+    }
 }
 
 /// The highest confidence of any sample of a recording whose mounting
 /// could not be identified.
 pub const UNIDENTIFIED_CONFIDENCE: f64 = 0.3;
 
-/// The highest confidence of any sample whose zero is not known
-/// ([`Caveat::ZeroUnknown`]): the angle's changes are right, the angle
-/// itself may be offset, so no sample counts as high.
+/// The highest confidence of any sample whose zero or sign is not known
+/// ([`Caveat::ZeroUnknown`], [`Caveat::SignUnknown`]): the angle's changes
+/// are right, the angle itself may be offset or mirrored, so no sample
+/// counts as high.
 pub const ZERO_UNKNOWN_CONFIDENCE: f64 = 0.7;
 
 /// A method's output for a whole trial.

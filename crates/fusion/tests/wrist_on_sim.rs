@@ -445,9 +445,14 @@ fn a_hinge_in_any_mounting_is_read_offline_and_live() {
     );
     let rmse = score_either_sign(&best.samples, &truth, 0.0).rmse_offset_free_deg;
     assert!(rmse <= 1.0, "offline {rmse:.2}");
+    // The sign unknown, no sample counts as high, offline or live.
+    assert!(best.quality.iter().all(|q| q.confidence <= 0.7));
     let live = Method::BestStreaming.run(&input, &RunOptions::default());
     assert!(live.caveats.sign_unknown, "{:?}", live.caveats);
-    let sure = confident(&live, 0.8);
+    assert!(live.quality.iter().all(|q| q.confidence <= 0.7));
+    // Once identified, the live form's samples stand as high as an unknown
+    // sign allows (above 0.6; while identifying, 0.3 at most).
+    let sure = confident(&live, 0.6);
     assert!(
         sure.len() * 2 > live.samples.len(),
         "{} of {}",
@@ -455,7 +460,7 @@ fn a_hinge_in_any_mounting_is_read_offline_and_live() {
         live.samples.len()
     );
     let rmse = score_either_sign(&sure, &truth, 0.0).rmse_offset_free_deg;
-    assert!(rmse <= 1.5, "live, confidence >= 0.8: {rmse:.2}");
+    assert!(rmse <= 1.5, "live, confidence >= 0.6: {rmse:.2}");
 }
 
 /// The flexion axis along gravity: the heading cannot be seen, and the

@@ -28,10 +28,7 @@ use super::watch::NOMINAL_WITHIN_DEG;
 use super::WristParams;
 use crate::angles::wrap_180;
 use crate::input::{SensorSeries, StreamSample, TwoSensorInput};
-use crate::output::{
-    AngleSample, AngleSeries, Caveats, Quality, WristSample, UNIDENTIFIED_CONFIDENCE,
-    ZERO_UNKNOWN_CONFIDENCE,
-};
+use crate::output::{AngleSample, AngleSeries, Caveats, Quality, WristSample};
 use crate::vqf::VqfParams;
 use alloc::vec::Vec;
 use glam::{DQuat, DVec3};
@@ -177,13 +174,7 @@ pub(crate) fn run(
     backward.reverse();
     let mut series = blend(&forward, &backward);
     caveats.zero_unknown = !caveats.sign_unknown && !mounting.zero_known();
-    let most = if caveats.mounting_not_identified {
-        UNIDENTIFIED_CONFIDENCE
-    } else if caveats.zero_unknown {
-        ZERO_UNKNOWN_CONFIDENCE
-    } else {
-        1.0
-    };
+    let most = caveats.confidence_cap();
     for q in &mut series.quality {
         q.confidence = q.confidence.min(most);
     }
@@ -295,6 +286,10 @@ fn hinge_series(
         heading_unobservable: model.vertical,
         ..Caveats::default()
     };
+    let most = series.caveats.confidence_cap();
+    for q in &mut series.quality {
+        q.confidence = q.confidence.min(most);
+    }
     series
 }
 

@@ -196,6 +196,10 @@ impl WristStream {
                     }
                 }
             }
+            if self.watch.caveats().sign_unknown {
+                // The angle may be mirrored: no sample counts as high.
+                sample.quality.confidence = sample.quality.confidence.min(ZERO_UNKNOWN_CONFIDENCE);
+            }
             out(sample);
         }
     }
