@@ -1,27 +1,27 @@
 //! The project's best method (`--method best`): per sensor, VQF with its
 //! gyroscope peaks rebuilt where they clipped and a faster inclination
-//! correction where the accelerometer deserves it ([`sensor`]); for the
+//! correction where the accelerometer deserves it (`sensor`); for the
 //! pair, the relative heading from the wrist's 2-DoF constraint
-//! ([`heading`]); the contract's flexion and deviation, flexion unwrapped;
+//! (`heading`); the contract's flexion and deviation, flexion unwrapped;
 //! and per sample, its quality. Quaternions throughout: no plane
 //! projections, so no cross-talk from deviation or pronation, no ±180 deg
 //! limit, no still start and no table calibration needed.
 //!
 //! | file | owns |
 //! | --- | --- |
-//! | [`params`] | the settings, all in seconds, degrees or g |
-//! | [`declip`] | rebuilding a gyroscope's clipped peaks |
-//! | [`selfcal`] | each unit's accelerometer and gyroscope errors, fitted from the trial's own motion |
-//! | [`sensor`] | one sensor's orientation and flags |
-//! | [`heading`] | the relative heading from the 2-DoF constraint |
-//! | [`mounting`] | how each sensor sits on its segment (nominal: as the contract mounts them) |
-//! | [`combine`] | a pair of sensor estimates to the output sample |
-//! | [`axes`] | the joint's axes from the motion itself (automatic axis calibration) |
-//! | [`hinge`] | a one-axis joint: its axis in each sensor from the gyroscopes and the axis's tilt, the heading from the axis, the angle about it |
-//! | [`refit`] | the same, causal: refitted as a live stream goes |
-//! | [`stream`] | the causal form (the live view's) |
-//! | [`watch`] | the joint model a live stream follows, chosen as the motion shows it |
-//! | [`offline`] | the whole-trial form: forward and backward passes blended; the joint model (hinge, two-axis wrist, any mounting) chosen from the data |
+//! | `params` | the settings, all in seconds, degrees or g |
+//! | `declip` | rebuilding a gyroscope's clipped peaks |
+//! | `selfcal` | each unit's accelerometer and gyroscope errors, fitted from the trial's own motion |
+//! | `sensor` | one sensor's orientation and flags |
+//! | `heading` | the relative heading from the 2-DoF constraint |
+//! | `mounting` | how each sensor sits on its segment (nominal: as the contract mounts them) |
+//! | `combine` | a pair of sensor estimates to the output sample |
+//! | `axes` | the joint's axes from the motion itself (automatic axis calibration) |
+//! | `hinge` | a one-axis joint: its axis in each sensor from the gyroscopes and the axis's tilt, the heading from the axis, the angle about it |
+//! | `refit` | the same, causal: refitted as a live stream goes |
+//! | `stream` | the causal form (the live view's) |
+//! | `watch` | the joint model a live stream follows, chosen as the motion shows it |
+//! | `offline` | the whole-trial form: forward and backward passes blended; the joint model (hinge, two-axis wrist, any mounting) chosen from the data |
 
 mod axes;
 mod combine;

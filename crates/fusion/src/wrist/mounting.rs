@@ -52,7 +52,7 @@ impl Mounting {
     }
 
     /// Whether the zero of the angles is known: the axes lie within
-    /// [`ZERO_KNOWN_WITHIN_DEG`] of the contract's. Sensors the motion
+    /// `ZERO_KNOWN_WITHIN_DEG` of the contract's. Sensors the motion
     /// shows turned further are taken to be turned about the axes as much,
     /// which no motion shows and which offsets the angles by as much.
     pub fn zero_known(&self) -> bool {

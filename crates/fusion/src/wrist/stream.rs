@@ -48,7 +48,7 @@ pub struct WristStream {
 
 impl WristStream {
     /// `clip_dps`: the gyroscopes' full scale; the sensors as the contract mounts them.
-    /// The axes are refitted as the motion shows them ([`super::refit`]).
+    /// The axes are refitted as the motion shows them (`refit.rs`).
     pub fn new(params: WristParams, clip_dps: f64) -> Self {
         let mut stream = Self::with_mounting(params, clip_dps, Mounting::NOMINAL);
         stream.refit = Some(AxisRefit::default());

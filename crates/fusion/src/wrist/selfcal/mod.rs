@@ -110,7 +110,7 @@ impl UnitEvidence {
     /// its gyroscope's bias first taken as `bias_guess_dps` (an
     /// estimator's, within a degree per second or so: a bias left in turns
     /// each block's carried direction past the consistency check,
-    /// [`blocks`]). The blocks are integrated twice: the second time with
+    /// `blocks.rs`). The blocks are integrated twice: the second time with
     /// the first fit's mean bias taken off too, so the scale is fitted from
     /// small turns' errors.
     pub fn of_series(series: &SensorSeries, clip_dps: f64, bias_guess_dps: DVec3) -> Self {

@@ -1,0 +1,220 @@
+//! A one-axis joint on a whole trial: the hinge fit on the forward pass's
+//! pairs, its axes made ready, and each pass's angle about the axis blended.
+
+use super::blend;
+use crate::angles::wrap_180;
+use crate::output::{AngleSample, AngleSeries, Caveats, Quality, WristSample};
+use crate::wrist::combine::ForearmAt;
+use crate::wrist::hinge::{self, HeadingFilter, HeadingStep, HingeAxes, HingeFit, HingeSample};
+use crate::wrist::sensor::SensorEstimate;
+use alloc::vec::Vec;
+use glam::DQuat;
+
+/// Pairs the hinge fit takes at most (about one every 100 ms of a 10-minute trial).
+const HINGE_FIT_SAMPLES: usize = 6000;
+
+/// The hinge fit on the pass's pairs, thinned.
+pub(super) fn fit_hinge(pairs: &[(SensorEstimate, ForearmAt)]) -> HingeFit {
+    let stride = pairs.len().div_ceil(HINGE_FIT_SAMPLES).max(1);
+    let samples: Vec<HingeSample> = pairs
+        .iter()
+        .step_by(stride)
+        .map(|(h, f)| HingeSample::of_pair(h, f))
+        .collect();
+    hinge::fit_axes(&samples)
+}
+
+/// A hinge's axes made ready for its angle.
+pub(super) struct HingeModel {
+    axes: HingeAxes,
+    /// The axes lie near the contract's flexion axis ([`crate::wrist::watch::near_nominal`]).
+    pub(super) near_nominal: bool,
+    /// The axis is within [`hinge::VERTICAL_DEG`] of vertical most of the time.
+    pub(super) vertical: bool,
+}
+
+/// The first seconds whose poses set a forearm axis the motion did not
+/// show, s.
+const FOREARM_AXIS_FROM_S: f64 = 5.0;
+
+impl HingeModel {
+    pub(super) fn of(fit: &HingeFit, pairs: &[(SensorEstimate, ForearmAt)]) -> Self {
+        // The first seconds' poses set a forearm axis the motion did not show.
+        let first_ms = pairs.first().map_or(0.0, |(h, _)| h.own_ms);
+        let start: Vec<HingeSample> = pairs
+            .iter()
+            .take_while(|(h, _)| (h.own_ms - first_ms).abs() <= FOREARM_AXIS_FROM_S * 1000.0)
+            .map(|(h, f)| HingeSample::of_pair(h, f))
+            .collect();
+        let HingeAxes { forearm, hand } = crate::wrist::watch::hinge_axes(fit, &start);
+        let near_nominal = crate::wrist::watch::near_nominal(fit, &HingeAxes { forearm, hand });
+        let HingeAxes { forearm, hand } = if near_nominal {
+            crate::wrist::watch::contract_signs(HingeAxes { forearm, hand })
+        } else {
+            HingeAxes { forearm, hand }
+        };
+        let vertical_z = libm::cos(hinge::VERTICAL_DEG.to_radians());
+        let vertical = pairs
+            .iter()
+            .filter(|(_, f)| (f.orientation * forearm).z.abs() >= vertical_z)
+            .count()
+            * 2
+            > pairs.len();
+        Self {
+            axes: HingeAxes { forearm, hand },
+            near_nominal,
+            vertical,
+        }
+    }
+}
+
+/// The hinge's angle at every hand sample: each pass's own, blended by
+/// confidence as the two-axis model's are ([`blend`]).
+pub(super) fn hinge_series(
+    forward: &[(SensorEstimate, ForearmAt)],
+    backward: &[(SensorEstimate, ForearmAt)],
+    model: &HingeModel,
+) -> AngleSeries {
+    let forward_pass = hinge_pass(forward, model, None);
+    let reference = forward_pass.reference;
+    let mut backward_pass = hinge_pass(backward, model, Some(reference)).samples;
+    backward_pass.reverse();
+    // Where the heading is never seen, each pass's zero is its own earth
+    // frames' (no reading relates the two): the backward pass is brought to
+    // the forward's by their median difference, or the blend's shifting
+    // weights would turn that constant into a drift.
+    let mut differences: Vec<f64> = forward_pass
+        .samples
+        .iter()
+        .zip(&backward_pass)
+        .map(|(f, b)| wrap_180(b.angle.flexion_deg - f.angle.flexion_deg))
+        .collect();
+    if !differences.is_empty() {
+        let middle = differences.len() / 2;
+        let (_, median, _) = differences.select_nth_unstable_by(middle, f64::total_cmp);
+        let median = *median;
+        for b in &mut backward_pass {
+            b.angle.flexion_deg -= median;
+        }
+    }
+    let mut series = blend(&forward_pass.samples, &backward_pass);
+    if !model.near_nominal {
+        // Zero at the trial's start.
+        let zero = series.samples.first().map_or(0.0, |s| s.flexion_deg);
+        for s in &mut series.samples {
+            s.flexion_deg -= zero;
+        }
+    }
+    for s in &mut series.samples {
+        s.deviation_deg = 0.0;
+    }
+    series.caveats = Caveats {
+        deviation_not_measured: true,
+        sign_unknown: !model.near_nominal,
+        heading_unobservable: model.vertical,
+        ..Caveats::default()
+    };
+    let most = series.caveats.confidence_cap();
+    for q in &mut series.quality {
+        q.confidence = q.confidence.min(most);
+    }
+    series
+}
+
+struct HingePass {
+    samples: Vec<WristSample>,
+    /// The relative rotation (hand sensor to forearm sensor) the angle is
+    /// measured from.
+    reference: DQuat,
+}
+
+/// One pass's hinge angles: the heading offset filtered forwards and
+/// smoothed backwards, flexion the turn about the forearm's axis of the
+/// relative rotation since `reference` (the contract's zero, no turn,
+/// where the mounting is near nominal; else the pass's most confident
+/// pair near the start, or the one given).
+fn hinge_pass(
+    pairs: &[(SensorEstimate, ForearmAt)],
+    model: &HingeModel,
+    reference: Option<DQuat>,
+) -> HingePass {
+    let axes = model.axes;
+    let mut filter = HeadingFilter::default();
+    let mut last_ms = pairs.first().map_or(0.0, |(h, _)| h.own_ms);
+    let mut steps: Vec<HeadingStep> = pairs
+        .iter()
+        .map(|(h, f)| {
+            let dt_s = ((h.own_ms - last_ms) / 1000.0).abs();
+            last_ms = h.own_ms;
+            filter.update(
+                f.orientation * axes.forearm,
+                h.orientation * axes.hand,
+                dt_s,
+            )
+        })
+        .collect();
+    let observed = filter.observed();
+    if observed {
+        hinge::smooth(&mut steps);
+    }
+    let first_ms = pairs.first().map_or(0.0, |(h, _)| h.own_ms);
+    let delta_at = |k: usize| if observed { steps[k].delta_rad } else { 0.0 };
+    let relative = |k: usize| {
+        let (h, f) = &pairs[k];
+        f.orientation.inverse() * DQuat::from_rotation_z(delta_at(k)) * h.orientation
+    };
+    let variance_at = |k: usize| {
+        if observed {
+            steps[k].variance
+        } else {
+            // Never seen: the zero is the start's, and the offset wanders from there.
+            hinge::drift_variance((pairs[k].0.own_ms - first_ms).abs() / 1000.0)
+        }
+    };
+    let reference = reference.unwrap_or_else(|| {
+        if model.near_nominal {
+            DQuat::IDENTITY
+        } else {
+            let span = pairs
+                .iter()
+                .take_while(|(h, _)| (h.own_ms - first_ms).abs() <= REFERENCE_WITHIN_S * 1000.0)
+                .count();
+            let confidence = |k: usize| {
+                let (h, f) = &pairs[k];
+                h.quality.confidence
+                    * f.quality.confidence
+                    * hinge::heading_confidence(variance_at(k))
+            };
+            (0..span)
+                .max_by(|&a, &b| confidence(a).total_cmp(&confidence(b)))
+                .map_or(DQuat::IDENTITY, relative)
+        }
+    });
+    let vertical_z = libm::cos(hinge::VERTICAL_DEG.to_radians());
+    let mut unwrap = crate::angles::Unwrapper::default();
+    let samples = pairs
+        .iter()
+        .enumerate()
+        .map(|(k, (h, f))| {
+            let theta = hinge::twist_rad(relative(k) * reference.inverse(), axes.forearm);
+            WristSample {
+                angle: AngleSample {
+                    time_s: h.time_s,
+                    // The contract's flexion turns the hand about -y.
+                    flexion_deg: unwrap.unwrap(-theta.to_degrees()),
+                    deviation_deg: 0.0,
+                },
+                quality: Quality {
+                    heading_unobserved: (f.orientation * axes.forearm).z.abs() >= vertical_z,
+                    ..Quality::of_pair(&h.quality, &f.quality)
+                        .times_confidence(hinge::heading_confidence(variance_at(k)))
+                },
+            }
+        })
+        .collect();
+    HingePass { samples, reference }
+}
+
+/// The reference pose of an unknown mounting is the most confident pair
+/// within this of a pass's start, s.
+const REFERENCE_WITHIN_S: f64 = 10.0;

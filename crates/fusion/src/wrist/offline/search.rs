@@ -1,0 +1,171 @@
+//! The joint's axes from the motion: refined from a start, or searched
+//! from every direction; and a pass's heading primed from what follows.
+
+use crate::wrist::axes::{self, AxisEstimate, AxisParams, AxisSample};
+use crate::wrist::combine::{Combiner, ForearmAt};
+use crate::wrist::mounting::Mounting;
+use crate::wrist::sensor::SensorEstimate;
+use crate::wrist::WristParams;
+use alloc::vec::Vec;
+use glam::DVec3;
+
+/// How far the heading is tracked ahead before being carried back to a
+/// pass's start, s.
+const PRIME_S: f64 = 60.0;
+
+/// The heading offset at the first pair, as the tracker finds it when it
+/// has followed the first [`PRIME_S`] and comes back. The first pair's
+/// guess, no offset, is near when the sensors sit roughly as the contract
+/// mounts them (both earth frames start from similar sensor poses). Mounted
+/// in any way, they start with unrelated headings: on the benchmark's
+/// random mountings the guess read the hand upside down (flexion -180,
+/// deviation 50 where the truth was 0 and 0), a still start gave the
+/// tracker no motion to leave it by, and it took 10 s of motion and more
+/// to reach the truth.
+pub(super) fn primed_heading(
+    pairs: &[(SensorEstimate, ForearmAt)],
+    params: &WristParams,
+    mounting: Mounting,
+) -> Option<f64> {
+    let first_ms = pairs.first()?.0.own_ms;
+    let count = pairs
+        .iter()
+        .take_while(|(h, _)| (h.own_ms - first_ms).abs() <= PRIME_S * 1000.0)
+        .count();
+    let ahead = &pairs[..count];
+    let mut forward = Combiner::new(*params, mounting);
+    for (h, f) in ahead {
+        forward.combine(h, f);
+    }
+    let mut back = Combiner::new(*params, mounting).with_heading(forward.heading_rad()?);
+    for (h, f) in ahead.iter().rev() {
+        back.combine(h, f);
+    }
+    back.heading_rad()
+}
+
+/// Samples the axis fit uses, ms apart: about 10 a second.
+const AXIS_FIT_STRIDE_MS: f64 = 100.0;
+
+/// The search from every direction first fits on samples this far apart.
+const AXIS_SEARCH_STRIDE_MS: f64 = 250.0;
+
+/// The search's first fits track each candidate's heading on pairs this
+/// far apart, ms: the heading follows with a time constant of a second
+/// ([`WristParams::heading_tau_s`]), which 20 pairs a second resolve.
+const SCREEN_TRACK_MS: f64 = 50.0;
+
+/// A second solution within this of the best one's residual makes it ambiguous, deg.
+const AMBIGUOUS_WITHIN_DEG: f64 = 0.3;
+
+/// Confident pairs, `stride_ms` apart, with the heading tracked under `mounting`.
+fn axis_samples(
+    pairs: &[(SensorEstimate, ForearmAt)],
+    params: &WristParams,
+    mounting: Mounting,
+    stride_ms: f64,
+) -> Vec<AxisSample> {
+    let mut combiner = Combiner::new(*params, mounting);
+    let mut next_ms = f64::NEG_INFINITY;
+    let mut samples = Vec::new();
+    for (h, f) in pairs {
+        let confidence = combiner.track_heading(h, f);
+        if h.own_ms >= next_ms && confidence > 0.5 {
+            next_ms = h.own_ms + stride_ms;
+            samples.push(AxisSample {
+                time_s: h.own_ms / 1000.0,
+                forearm: f.orientation,
+                hand: h.orientation,
+                heading_rad: combiner.heading_rad().unwrap_or(0.0),
+            });
+        }
+    }
+    samples
+}
+
+/// The axis fit from `start` (the knots start from the heading tracked
+/// with `start`'s axes and are fitted with the axes).
+pub(super) fn refine_axes(
+    pairs: &[(SensorEstimate, ForearmAt)],
+    params: &WristParams,
+    start: Mounting,
+) -> AxisEstimate {
+    let samples = axis_samples(pairs, params, start, AXIS_FIT_STRIDE_MS);
+    axes::estimate(&samples, start, &AxisParams::default())
+}
+
+/// The search from every direction: a quick fit from each start on sparse
+/// samples, the best refined, its zeros set at the middle of the motion
+/// ([`axes::centred`]). Two different solutions that fit about as well
+/// make the result ambiguous, so not identified.
+pub(super) fn search_axes(
+    pairs: &[(SensorEstimate, ForearmAt)],
+    params: &WristParams,
+) -> AxisEstimate {
+    let quick = AxisParams {
+        iterations: 8,
+        ..AxisParams::default()
+    };
+    let mut next_ms = f64::NEG_INFINITY;
+    let screen: Vec<(SensorEstimate, ForearmAt)> = pairs
+        .iter()
+        .filter(|(h, _)| {
+            let due = h.own_ms >= next_ms;
+            if due {
+                next_ms = h.own_ms + SCREEN_TRACK_MS;
+            }
+            due
+        })
+        .copied()
+        .collect();
+    let mut fits: Vec<AxisEstimate> = candidate_mountings()
+        .into_iter()
+        .map(|start| {
+            let samples = axis_samples(&screen, params, start, AXIS_SEARCH_STRIDE_MS);
+            axes::estimate(&samples, start, &quick)
+        })
+        .collect();
+    fits.sort_by(|a, b| a.residual_deg.total_cmp(&b.residual_deg));
+    let Some(best) = fits.iter().find(|f| f.identified).copied() else {
+        return refine_axes(pairs, params, Mounting::NOMINAL);
+    };
+    // Any fit as good, identified or not (a flat direction is a family of
+    // solutions), with other axes: the motion cannot tell them apart.
+    let ambiguous = fits.iter().any(|f| {
+        f.residual_deg <= best.residual_deg + AMBIGUOUS_WITHIN_DEG && !f.same_axes(&best, 10.0)
+    });
+    let mut refined = refine_axes(pairs, params, best.mounting);
+    let samples = axis_samples(pairs, params, refined.mounting, AXIS_FIT_STRIDE_MS);
+    refined.mounting = axes::centred(refined.mounting, &samples);
+    if ambiguous {
+        refined.ambiguous = true;
+        refined.identified = false;
+    }
+    refined
+}
+
+/// Starting mountings for an unknown mounting: each sensor's joint axis
+/// along one of 13 directions (the cube's axes, face and body diagonals;
+/// a sign is no matter, the fit turns it), every combination.
+fn candidate_mountings() -> Vec<Mounting> {
+    let mut directions = Vec::new();
+    for x in -1i8..=1 {
+        for y in -1i8..=1 {
+            for z in -1i8..=1 {
+                let v = DVec3::new(x as f64, y as f64, z as f64);
+                // One of each ± pair: the first non-zero component positive.
+                let first = [x, y, z].into_iter().find(|&c| c != 0);
+                if first == Some(1) {
+                    directions.push(v.normalize());
+                }
+            }
+        }
+    }
+    let mut out = Vec::with_capacity(directions.len() * directions.len());
+    for &j1 in &directions {
+        for &j2 in &directions {
+            out.push(Mounting::from_axes(j1, j2));
+        }
+    }
+    out
+}
