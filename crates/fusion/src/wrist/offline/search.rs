@@ -35,11 +35,11 @@ pub(super) fn primed_heading(
     let ahead = &pairs[..count];
     let mut forward = Combiner::new(*params, mounting);
     for (h, f) in ahead {
-        forward.combine(h, f);
+        forward.track_heading(h, f);
     }
     let mut back = Combiner::new(*params, mounting).with_heading(forward.heading_rad()?);
     for (h, f) in ahead.iter().rev() {
-        back.combine(h, f);
+        back.track_heading(h, f);
     }
     back.heading_rad()
 }
