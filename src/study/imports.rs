@@ -6,37 +6,21 @@
 
 use super::{epoch_ms, local_date, StudyState};
 use crate::store::Store;
+use jointlab_study::file_kind::{FileKind, HEAD_BYTES};
 use jointlab_study::import::{self, ImportError, Imported};
 use jointlab_study::Patient;
 use leptos::prelude::*;
 
-/// What a file is.
-enum Kind {
-    Bundle,
-    Gzip,
-    Text,
-}
-
-/// What `file` is, by its first bytes (a zip's `PK\x03\x04`, a gzip's
-/// `1f 8b`), whatever its name says.
-async fn kind(file: &web_sys::File) -> Kind {
-    let head = match file.slice_with_f64_and_f64(0.0, 4.0) {
+/// What `file` is, by its first bytes ([`FileKind::of`]).
+async fn kind(file: &web_sys::File) -> FileKind {
+    let head = match file.slice_with_f64_and_f64(0.0, HEAD_BYTES as f64) {
         Ok(slice) => wasm_bindgen_futures::JsFuture::from(slice.array_buffer())
             .await
             .map(|b| js_sys::Uint8Array::new(&b).to_vec())
             .unwrap_or_default(),
         Err(_) => Vec::new(),
     };
-    if head.starts_with(b"PK\x03\x04") || head.starts_with(b"PK\x05\x06") {
-        Kind::Bundle
-    } else if head.starts_with(&[0x1f, 0x8b]) {
-        Kind::Gzip
-    } else if file.name().to_ascii_lowercase().ends_with(".zip") {
-        // A damaged zip is still meant as a bundle: its reader says what is wrong.
-        Kind::Bundle
-    } else {
-        Kind::Text
-    }
+    FileKind::of(&head, &file.name())
 }
 
 impl StudyState {
@@ -51,7 +35,7 @@ impl StudyState {
             for file in files {
                 let name = file.name();
                 let imported = match (kind(&file).await, patient_id) {
-                    (Kind::Bundle, _) => {
+                    (FileKind::Bundle, _) => {
                         report.push(state.import_bundle(&store, &file).await);
                         continue;
                     }
@@ -59,10 +43,10 @@ impl StudyState {
                         report.push(format!("Not imported: {name}: choose the patient it is a trial of first (a zip bundle names its own patients)"));
                         continue;
                     }
-                    (Kind::Gzip, Some(patient)) => read_whole(&file).await.and_then(|bytes| {
+                    (FileKind::Gzip, Some(patient)) => read_whole(&file).await.and_then(|bytes| {
                         import::import_gzip(&name, &bytes, patient, "Imported", epoch_ms())
                     }),
-                    (Kind::Text, Some(patient)) => read_in_slices(&file, |fraction| {
+                    (FileKind::Text, Some(patient)) => read_in_slices(&file, |fraction| {
                         state.import_progress.set(Some((name.clone(), fraction)));
                     })
                     .await

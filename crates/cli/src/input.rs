@@ -9,8 +9,6 @@ use std::fs::File;
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 
-const GZIP_MAGIC: [u8; 2] = [0x1f, 0x8b];
-
 /// The most bytes one recording is read to, once decompressed: about 24
 /// hours of two sensors at 100 Hz (some 60 bytes a row). A larger file, or
 /// a small one that inflates past it (a gzip bomb), is refused, so its
@@ -29,7 +27,7 @@ fn read_capped(path: &Path, cap: u64) -> Result<Recording> {
     let compressed = reader
         .fill_buf()
         .with_context(|| format!("{shown}: cannot read"))?
-        .starts_with(&GZIP_MAGIC);
+        .starts_with(&jointlab_study::file_kind::GZIP_MAGIC);
     let input: Box<dyn BufRead> = if compressed {
         Box::new(BufReader::with_capacity(
             1 << 16,

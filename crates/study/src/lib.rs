@@ -17,6 +17,7 @@
 //! | [`trial_protocol`] | a trial type's instruction, countdown and automatic stop |
 //! | [`units`] | each sensor's unit history: what its finished trials showed of its errors |
 //! | [`guided`] | the guided calibrations' rules (six-face, table, zero), for the page and the CLI |
+//! | [`file_kind`] | what a file brought in is, by its first bytes (zip, gzip, text) |
 //! | [`import`] | validating a Recording CSV from disk into a trial and its chunks |
 //! | [`backup`] | the whole store in one file, and restoring or merging it |
 //! | [`export`] | the Recording, processed and summary CSVs, the XLSX workbook and the zip bundle |
@@ -26,6 +27,7 @@ pub mod analysis;
 pub mod assemble;
 pub mod backup;
 pub mod export;
+pub mod file_kind;
 pub mod guided;
 pub mod import;
 pub mod markers;

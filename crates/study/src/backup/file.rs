@@ -185,7 +185,7 @@ impl BackupWriter {
 /// Reads a backup's bytes (gzip, already out of any [`Envelope`]): the
 /// header and every record, or the first reason it cannot be restored.
 pub fn read(bytes: &[u8]) -> Result<(Header, Contents), BackupError> {
-    if !bytes.starts_with(&[0x1f, 0x8b]) {
+    if !crate::file_kind::is_gzip(bytes) {
         return Err(not_a_backup());
     }
     let mut reader = BufReader::new(GzDecoder::new(bytes).take(MAX_TOTAL_BYTES + 1)).take(u64::MAX);

@@ -68,7 +68,7 @@ pub fn import_gzip(
     default_type: &str,
     now_epoch_ms: f64,
 ) -> Result<Imported, ImportError> {
-    if !bytes.starts_with(&[0x1f, 0x8b]) {
+    if !crate::file_kind::is_gzip(bytes) {
         return Err(whole(file_name, "this is not a gzip-compressed file"));
     }
     import_from(
