@@ -7,23 +7,23 @@ use crate::store::settings;
 use crate::study::StudyState;
 use leptos::prelude::*;
 
-/// The event a written backup raises, so the reminder looks again.
-pub const BACKUP_WRITTEN: &str = "jointlab-backup-written";
-
 const DAY_MS: f64 = 86_400_000.0;
 
 #[component]
 pub fn BackupReminder(set_page: WriteSignal<Page>) -> impl IntoView {
     let study = expect_context::<StudyState>();
     let (last, set_last) = signal(settings::last_backup_epoch_ms());
-    let listener = window_event_listener_untyped(BACKUP_WRITTEN, move |_| {
-        set_last.set(settings::last_backup_epoch_ms())
+    let (days, set_days) = signal(settings::backup_remind_days());
+    // A backup written or the interval changed (in this tab): look again.
+    let listener = window_event_listener_untyped(settings::BACKUP_CHANGED, move |_| {
+        set_last.set(settings::last_backup_epoch_ms());
+        set_days.set(settings::backup_remind_days());
     });
     on_cleanup(move || listener.remove());
     // Days are counted from the last backup, or, before the first, from
     // the first patient's creation: a new clinic is not nagged on day one.
     let due = move || {
-        let days = settings::backup_remind_days();
+        let days = days.get();
         let first_patient = study
             .patients
             .with(|p| p.iter().map(|p| p.created_epoch_ms).reduce(f64::min))?;

@@ -68,6 +68,7 @@ pub fn backup_remind_days() -> u32 {
 
 pub fn set_backup_remind_days(days: u32) {
     let _ = LocalStorage::set(REMIND_DAYS_KEY, days);
+    announce_backup_change();
 }
 
 /// When this device last wrote a backup, ms since 1970.
@@ -77,6 +78,19 @@ pub fn last_backup_epoch_ms() -> Option<f64> {
 
 pub fn set_last_backup_epoch_ms(epoch_ms: f64) {
     let _ = LocalStorage::set(LAST_BACKUP_KEY, epoch_ms);
+    announce_backup_change();
+}
+
+/// The window event raised when a backup is written or the reminder's
+/// interval changes, so that what shows them reads them again.
+pub const BACKUP_CHANGED: &str = "jointlab-backup-changed";
+
+fn announce_backup_change() {
+    if let Some(w) = web_sys::window() {
+        if let Ok(event) = web_sys::Event::new(BACKUP_CHANGED) {
+            let _ = w.dispatch_event(&event);
+        }
+    }
 }
 
 /// The app's settings on this device as a backup keeps them (the stored

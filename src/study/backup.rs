@@ -60,11 +60,6 @@ pub async fn write(
     let name = format!("jointlab-backup-{}.{EXTENSION}", super::local_date(now));
     super::download::save(&name, "application/octet-stream", &bytes)?;
     settings::set_last_backup_epoch_ms(now);
-    if let Some(w) = web_sys::window() {
-        if let Ok(event) = web_sys::Event::new(crate::components::backup_reminder::BACKUP_WRITTEN) {
-            let _ = w.dispatch_event(&event);
-        }
-    }
     Ok(Written {
         name,
         bytes: bytes.len(),

@@ -227,6 +227,14 @@ test('the reminder shows when the last backup is older than the days set, and a 
   await page.getByTestId('page-settings').waitFor();
   await backUp(page, '');
   await reminder.waitFor({ state: 'detached' });
+  // A longer interval set in Settings takes the reminder away at once, no reload.
+  await page.evaluate(() => localStorage.setItem('jointlab.backup.last_epoch_ms', String(Date.now() - 4 * 86400000)));
+  await page.reload();
+  await reminder.waitFor();
+  await page.getByTestId('nav-settings').click();
+  await page.getByTestId('backup-remind-days').fill('10');
+  await page.getByTestId('backup-remind-days').dispatchEvent('change');
+  await reminder.waitFor({ state: 'detached', timeout: 2000 });
   await page.getByTestId('backup-remind-days').fill('0');
   await page.getByTestId('backup-remind-days').dispatchEvent('change');
   await page.evaluate(() => localStorage.setItem('jointlab.backup.last_epoch_ms', '0'));
