@@ -6,7 +6,7 @@ use super::trace_plot::{PlotData, Trace, TracePlot, COLOURS};
 use super::trial_view::normal_flexion_band;
 use crate::study::StudyState;
 use jointlab_fusion::Method;
-use jointlab_study::{assemble, process, Trial};
+use jointlab_study::{assemble, process, RangeOfMotion, Trial};
 use leptos::prelude::*;
 
 /// The plots of a visit's left and right trials (by id); a side without
@@ -68,20 +68,17 @@ async fn side_plot(study: &StudyState, trials: &[Trial]) -> Result<(PlotData, St
             .iter()
             .map(|s| (s.time_s, s.flexion_deg))
             .collect();
-        let (lo, hi) = flexion
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                (lo.min(p.1), hi.max(p.1))
-            });
         if let (Some(first), Some(last)) = (flexion.first(), flexion.last()) {
             from_s = from_s.min(first.0);
             to_s = to_s.max(last.0);
         }
-        words.push(format!(
-            "trial {id}, flexion up to {:.1}° and extension to {:.1}°",
-            hi.max(0.0),
-            (-lo).max(0.0)
-        ));
+        // The same extremes as the visit report's and summary's ranges.
+        if let Some(rom) = RangeOfMotion::of(&angles, Method::Best.name()) {
+            words.push(format!(
+                "trial {id}, flexion up to {:.1}° and extension to {:.1}°",
+                rom.max_flexion_deg, rom.max_extension_deg
+            ));
+        }
         traces.push(Trace {
             label: format!("trial {id} flexion (+) / extension (−)"),
             colour: COLOURS[(2 * k) % COLOURS.len()],
