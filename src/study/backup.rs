@@ -77,10 +77,9 @@ pub struct Loaded {
 /// restore into `store`; nothing is written yet.
 pub async fn load(file: &web_sys::File, passphrase: &str, store: &Store) -> Result<Loaded, String> {
     let name = file.name();
-    let bytes = wasm_bindgen_futures::JsFuture::from(file.array_buffer())
+    let bytes = super::file_read::bytes_of(file)
         .await
-        .map_err(|_| format!("{name}: the file could not be read"))?;
-    let bytes = js_sys::Uint8Array::new(&bytes).to_vec();
+        .ok_or_else(|| format!("{name}: the file could not be read"))?;
     let gzip = super::crypto::open(&bytes, passphrase)
         .await
         .map_err(|e| format!("{name}: {e}"))?;

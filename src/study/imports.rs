@@ -4,6 +4,7 @@
 //! Everything is validated in `jointlab_study::import` before a byte is
 //! stored; a bad file is named with its line and nothing of it is kept.
 
+use super::file_read::bytes_of;
 use super::{epoch_ms, local_date, StudyState};
 use crate::store::Store;
 use jointlab_study::file_kind::{FileKind, HEAD_BYTES};
@@ -14,10 +15,7 @@ use leptos::prelude::*;
 /// What `file` is, by its first bytes ([`FileKind::of`]).
 async fn kind(file: &web_sys::File) -> FileKind {
     let head = match file.slice_with_f64_and_f64(0.0, HEAD_BYTES as f64) {
-        Ok(slice) => wasm_bindgen_futures::JsFuture::from(slice.array_buffer())
-            .await
-            .map(|b| js_sys::Uint8Array::new(&b).to_vec())
-            .unwrap_or_default(),
+        Ok(slice) => bytes_of(&slice).await.unwrap_or_default(),
         Err(_) => Vec::new(),
     };
     FileKind::of(&head, &file.name())
@@ -167,14 +165,11 @@ pub fn take_files(event: &leptos::ev::Event) -> Vec<web_sys::File> {
 async fn read_whole(file: &web_sys::File) -> Result<Vec<u8>, ImportError> {
     let name = file.name();
     import::FileImport::start(&name, file.size() as u64)?;
-    let buffer = wasm_bindgen_futures::JsFuture::from(file.array_buffer())
-        .await
-        .map_err(|_| ImportError {
-            file: name.clone(),
-            line: None,
-            message: "the file could not be read".into(),
-        })?;
-    Ok(js_sys::Uint8Array::new(&buffer).to_vec())
+    bytes_of(file).await.ok_or_else(|| ImportError {
+        file: name.clone(),
+        line: None,
+        message: "the file could not be read".into(),
+    })
 }
 
 /// Bytes read from a file at a time.
@@ -200,10 +195,8 @@ async fn read_in_slices(
         let slice = file
             .slice_with_f64_and_f64(at, end)
             .map_err(|_| unreadable())?;
-        let buffer = wasm_bindgen_futures::JsFuture::from(slice.array_buffer())
-            .await
-            .map_err(|_| unreadable())?;
-        import.feed(&js_sys::Uint8Array::new(&buffer).to_vec())?;
+        let bytes = bytes_of(&slice).await.ok_or_else(unreadable)?;
+        import.feed(&bytes)?;
         at = end;
         progress(at / size);
     }
