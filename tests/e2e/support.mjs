@@ -94,6 +94,9 @@ export function jointlab(...args) {
   return execFileSync(binary, args, { encoding: 'utf8', maxBuffer: 1 << 28 });
 }
 
+/** A sensor's 16-bit millisecond counter at `ms`, wrapped as the firmware's does. */
+export const wrap16 = (ms) => ((((ms + 32768) % 65536) + 65536) % 65536) - 32768;
+
 /** A Recording CSV's raw dongle lines with their pace: [[offset_ms, "line\r\n"], ...]. */
 export function replayOf(recordingPath) {
   const rows = readFileSync(recordingPath, 'utf8')

@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, readFileSync, writeFileSync, openSync, ftruncateSync, closeSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial, createPatient, chooseRecordPatient, openTrials, download, startDemo } from './support.mjs';
+import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial, createPatient, chooseRecordPatient, openTrials, download, startDemo, wrap16 } from './support.mjs';
 
 const app = useServedApp();
 const work = mkdtempSync(join(tmpdir(), 'jointlab-trials-'));
@@ -114,9 +114,6 @@ test('the exported CSV holds exactly the lines streamed', async () => {
   assert.deepEqual(exported, streamed.slice(start, start + exported.length), 'every line, once, in order, unaltered');
   await page.close();
 });
-
-/** A sensor's 16-bit millisecond counter, wrapped as the firmware's does. */
-const wrap16 = (ms) => ((((ms + 32768) % 65536) + 65536) % 65536) - 32768;
 
 /** A Recording CSV of `copies` times the simulated free wrist, one after the other (host times and counters carry on). */
 function longRecording(path, copies) {

@@ -12,7 +12,7 @@ import { execFileSync } from 'node:child_process';
 import { createRequire } from 'node:module';
 import { basename, join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { useServedApp, screenshot, jointlab, pageWithFakeSerial, OUTPUT } from './support.mjs';
+import { useServedApp, screenshot, jointlab, pageWithFakeSerial, OUTPUT, wrap16 } from './support.mjs';
 
 const app = useServedApp();
 const work = mkdtempSync(join(tmpdir(), 'jointlab-visit-'));
@@ -86,9 +86,6 @@ function walker(page, mode) {
 
 /** Seconds of the stream each wrist's motion lasts (a trial of TRIAL_S fits in it, after a still start). */
 const MOTION_S = 26;
-
-/** A sensor's 16-bit millisecond counter, wrapped as the firmware's does. */
-const wrap16 = (ms) => ((((ms + 32768) % 65536) + 65536) % 65536) - 32768;
 
 /**
  * One wrist's simulated free motion (a still start, then both planes), to
