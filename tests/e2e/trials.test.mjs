@@ -376,7 +376,9 @@ test('markers are renamed, moved, added and removed after recording, and the exp
   // Removed; and what is stored is what the angles file carries.
   const flexion = page.getByTestId('marker-item').filter({ hasText: 'first flexion' });
   await flexion.getByTestId('marker-remove').click();
-  await saved();
+  // The list shows what was stored (the message still reads "Markers
+  // saved." from the move): the removed marker gone is the store written.
+  await flexion.waitFor({ state: 'detached', timeout: 5000 });
   await page.reload();
   await openTrials(page, 'CP-MARK');
   const processed = await download(page, page.locator('[data-testid^="trial-"][data-status="complete"]').first().getByTestId('export-processed'));
