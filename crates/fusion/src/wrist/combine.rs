@@ -91,7 +91,13 @@ impl Combiner {
     /// that needs no angle (the axis search): the pair's confidence.
     pub fn track_heading(&mut self, hand: &SensorEstimate, forearm: &ForearmAt) -> f64 {
         self.step_heading(hand, forearm);
-        hand.quality.confidence * forearm.quality.confidence * self.heading.confidence()
+        self.pair_quality(hand, forearm).confidence
+    }
+
+    /// The pair's flags, its confidence the sensors' times the heading's.
+    fn pair_quality(&self, hand: &SensorEstimate, forearm: &ForearmAt) -> Quality {
+        Quality::of_pair(&hand.quality, &forearm.quality)
+            .times_confidence(self.heading.confidence())
     }
 
     /// The pair in the joint's frames and the heading offset after it, rad.
@@ -118,8 +124,7 @@ impl Combiner {
                 flexion_deg: self.flexion.unwrap(angles.flexion_deg),
                 deviation_deg: angles.deviation_deg,
             },
-            quality: Quality::of_pair(&hand.quality, &forearm.quality)
-                .times_confidence(self.heading.confidence()),
+            quality: self.pair_quality(hand, forearm),
         }
     }
 }

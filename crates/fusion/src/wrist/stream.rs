@@ -196,10 +196,12 @@ impl WristStream {
                     }
                 }
             }
-            if self.watch.caveats().sign_unknown {
-                // The angle may be mirrored: no sample counts as high.
-                sample.quality.confidence = sample.quality.confidence.min(ZERO_UNKNOWN_CONFIDENCE);
-            }
+            // The model's caveats hold the confidence down (a sign unknown:
+            // the angle may be mirrored), whatever the model set it to.
+            sample.quality.confidence = sample
+                .quality
+                .confidence
+                .min(self.watch.caveats().confidence_cap());
             out(sample);
         }
     }
