@@ -49,6 +49,28 @@ pub struct Plan {
     pub conflicts: Vec<Conflict>,
 }
 
+impl Plan {
+    /// A backup record whose counterpart here differs in `fields` (its
+    /// keys left out): identical when none do, else a conflict named
+    /// `what` whose backup version writes `take_backup`.
+    fn settle(
+        &mut self,
+        fields: Vec<String>,
+        what: impl FnOnce() -> String,
+        take_backup: impl FnOnce() -> Write,
+    ) {
+        if fields.is_empty() {
+            self.identical += 1;
+        } else {
+            self.conflicts.push(Conflict {
+                what: what(),
+                fields,
+                take_backup: take_backup(),
+            });
+        }
+    }
+}
+
 /// Keys handed out: a backup's key when free, else one past the highest.
 struct Keys {
     taken: BTreeSet<u32>,
@@ -102,22 +124,16 @@ pub fn plan(here: &Contents, backup: &Contents) -> Plan {
                 // not the user's: the backup's version of it is restored.
                 let pristine = differing(h, &Study::default_study(), &["id"]).is_empty()
                     && !here.patients.iter().any(|p| p.study_id == h.id);
-                if fields.is_empty() {
-                    out.identical += 1;
-                } else if pristine {
-                    out.writes.push(Write::Study(Study {
+                let theirs = || {
+                    Write::Study(Study {
                         id: Some(key),
                         ..s.clone()
-                    }));
+                    })
+                };
+                if !fields.is_empty() && pristine {
+                    out.writes.push(theirs());
                 } else {
-                    out.conflicts.push(Conflict {
-                        what: format!("study {:?}", s.name),
-                        fields,
-                        take_backup: Write::Study(Study {
-                            id: Some(key),
-                            ..s.clone()
-                        }),
-                    });
+                    out.settle(fields, || format!("study {:?}", s.name), theirs);
                 }
                 key
             }
@@ -145,19 +161,17 @@ pub fn plan(here: &Contents, backup: &Contents) -> Plan {
             Some(h) => {
                 let key = h.id.unwrap_or_default();
                 let fields = differing(h, p, &["id", "study_id"]);
-                if fields.is_empty() {
-                    out.identical += 1;
-                } else {
-                    out.conflicts.push(Conflict {
-                        what: format!("patient {}", p.code),
-                        fields,
-                        take_backup: Write::Patient(Patient {
+                out.settle(
+                    fields,
+                    || format!("patient {}", p.code),
+                    || {
+                        Write::Patient(Patient {
                             id: Some(key),
                             study_id: study_id.or(h.study_id),
                             ..p.clone()
-                        }),
-                    });
-                }
+                        })
+                    },
+                );
                 key
             }
             None => {
@@ -197,25 +211,23 @@ pub fn plan(here: &Contents, backup: &Contents) -> Plan {
             Some(h) => {
                 let key = h.id.unwrap_or_default();
                 let fields = differing(h, t, &["id", "patient_id"]);
-                if fields.is_empty() {
-                    out.identical += 1;
-                } else {
-                    out.conflicts.push(Conflict {
-                        what: format!(
+                out.settle(
+                    fields,
+                    || {
+                        format!(
                             "trial {:?} of {code} started at {}",
                             t.trial_type, t.started_epoch_ms
-                        ),
-                        fields,
-                        take_backup: Write::Trial {
-                            trial: Box::new(Trial {
-                                id: Some(key),
-                                patient_id: *patient_id,
-                                ..t.clone()
-                            }),
-                            backup_id,
-                        },
-                    });
-                }
+                        )
+                    },
+                    || Write::Trial {
+                        trial: Box::new(Trial {
+                            id: Some(key),
+                            patient_id: *patient_id,
+                            ..t.clone()
+                        }),
+                        backup_id,
+                    },
+                );
             }
             None => {
                 let key = trial_keys.take(Some(backup_id));
@@ -271,11 +283,10 @@ fn by_key<T: Clone + PartialEq + serde::Serialize>(
     for b in backup {
         match here.get(&key(b)) {
             Some(h) if *h == b => out.identical += 1,
-            Some(h) => out.conflicts.push(Conflict {
-                what: what(b),
-                fields: differing(*h, b, &[]),
-                take_backup: write(b.clone()),
-            }),
+            Some(h) => {
+                let fields = differing(*h, b, &[]);
+                out.settle(fields, || what(b), || write(b.clone()))
+            }
             None => out.writes.push(write(b.clone())),
         }
     }
