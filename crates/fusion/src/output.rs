@@ -6,6 +6,7 @@ use alloc::vec::Vec;
 
 /// One output sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AngleSample {
     /// The hand sample's own timestamp, unwrapped, seconds since the first hand sample.
     pub time_s: f64,
@@ -17,6 +18,7 @@ pub struct AngleSample {
 
 /// What a method knows about one output sample besides its angles.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Quality {
     /// Both sensors at rest (their estimators' rest detection).
     pub rest: bool,
@@ -130,6 +132,7 @@ impl Caveat {
 
 /// What a method could not tell from a whole recording: a set of [`Caveat`]s.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Caveats {
     pub mounting_not_identified: bool,
     pub deviation_not_measured: bool,
@@ -186,6 +189,7 @@ pub const ZERO_UNKNOWN_CONFIDENCE: f64 = 0.7;
 
 /// A method's output for a whole trial.
 #[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AngleSeries {
     pub samples: Vec<AngleSample>,
     /// One per sample from methods that judge their samples; empty from the others.

@@ -6,10 +6,11 @@ use crate::model::{one_line, Chunk, Gap, Trial};
 use jointlab_protocol::recording::{
     has_status_columns, key, Metadata, Recording, RecordingError, HEADER, HEADER_WITH_STATUS,
 };
+use serde::{Deserialize, Serialize};
 use std::fmt::Write;
 
 /// What the export says about who and when.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Disclosure {
     /// Names and wall-clock dates go out only when this is set; otherwise
     /// the study code and times relative to the trial's start only.
@@ -17,7 +18,7 @@ pub struct Disclosure {
 }
 
 /// Identifying details a file may carry on opt-in.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Identity {
     pub name: Option<String>,
     pub birth_date: Option<String>,

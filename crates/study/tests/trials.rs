@@ -6,6 +6,7 @@ use jointlab_protocol::recording::{Recording, HEADER};
 use jointlab_protocol::{Decoded, LineDecoder, SensorId};
 use jointlab_sim::{Scenario, Simulator};
 use jointlab_study::assemble::{self, Disclosure, Identity};
+use jointlab_study::export::job::{Job, WorkbookJob};
 use jointlab_study::export::{bundle, processed, summary, workbook, TrialRef};
 use jointlab_study::import::{import, FileImport, MAX_IMPORT_BYTES};
 use jointlab_study::recorder::TrialRecorder;
@@ -246,13 +247,18 @@ fn processed_summary_workbook_and_bundle() {
     assert_eq!(cell("deviation"), "measured");
     assert!(!headers.iter().any(|h| h == "started_at"));
 
-    let xlsx = workbook::workbook(
-        &[t],
-        &[Some(&series)],
-        "best",
-        Disclosure { identifying: true },
-    )
-    .unwrap();
+    // The workbook as the app's file module makes it: from a job that
+    // crossed to it serialised, every number back to the bit.
+    let job = Job::Workbook(WorkbookJob {
+        patient_code: "CP-01".into(),
+        trials: vec![(trial.clone(), identity.clone())],
+        angles: vec![Some(series.clone())],
+        method_name: "best".into(),
+        disclosure: Disclosure { identifying: true },
+    });
+    let crossed: Job = serde_json::from_str(&serde_json::to_string(&job).unwrap()).unwrap();
+    assert_eq!(crossed, job);
+    let xlsx = crossed.run().unwrap();
     let mut book = zip::ZipArchive::new(std::io::Cursor::new(xlsx)).unwrap();
     let mut sheets = String::new();
     book.by_name("xl/workbook.xml")
@@ -283,9 +289,10 @@ fn processed_summary_workbook_and_bundle() {
 
     let entries = vec![bundle::Entry {
         path: "summary.csv".into(),
-        bytes: csv.clone().into_bytes(),
+        text: csv.clone(),
     }];
-    let zipped = bundle::bundle(&entries).unwrap();
+    let job = Job::Bundle(entries);
+    let zipped = job.run().unwrap();
     let mut archive = zip::ZipArchive::new(std::io::Cursor::new(zipped)).unwrap();
     let mut back = String::new();
     archive
@@ -390,41 +397,28 @@ fn identity_does_not_survive_an_export_and_import_into_a_de_identified_export() 
     let entries = vec![
         bundle::Entry {
             path: "recordings/CP-01.csv".into(),
-            bytes: raw.clone().into_bytes(),
+            text: raw.clone(),
         },
         bundle::Entry {
             path: "processed/CP-01.csv".into(),
-            bytes: angles.into_bytes(),
+            text: angles,
         },
         bundle::Entry {
             path: "summary.csv".into(),
-            bytes: table.into_bytes(),
-        },
-        bundle::Entry {
-            path: "CP-01.xlsx".into(),
-            bytes: book,
+            text: table,
         },
     ];
     let zipped = bundle::bundle(&entries).unwrap();
-    // Every file of the bundle, and every part of the workbook in it.
+    // Every file of the bundle, and every part of the workbook.
     let mut parts = Vec::new();
-    let mut archive = zip::ZipArchive::new(std::io::Cursor::new(zipped)).unwrap();
-    for i in 0..archive.len() {
-        let mut part = archive.by_index(i).unwrap();
-        let name = part.name().map(|n| n.to_string()).unwrap_or_default();
-        let mut bytes = Vec::new();
-        part.read_to_end(&mut bytes).unwrap();
-        if name.ends_with(".xlsx") {
-            let mut book = zip::ZipArchive::new(std::io::Cursor::new(bytes)).unwrap();
-            for j in 0..book.len() {
-                let mut inner = book.by_index(j).unwrap();
-                let inner_name = inner.name().map(|n| n.to_string()).unwrap_or_default();
-                let mut bytes = Vec::new();
-                inner.read_to_end(&mut bytes).unwrap();
-                parts.push((format!("{name}/{inner_name}"), bytes));
-            }
-        } else {
-            parts.push((name, bytes));
+    for (outer, zipped) in [("bundle", zipped), ("CP-01.xlsx", book)] {
+        let mut archive = zip::ZipArchive::new(std::io::Cursor::new(zipped)).unwrap();
+        for i in 0..archive.len() {
+            let mut part = archive.by_index(i).unwrap();
+            let name = part.name().map(|n| n.to_string()).unwrap_or_default();
+            let mut bytes = Vec::new();
+            part.read_to_end(&mut bytes).unwrap();
+            parts.push((format!("{outer}/{name}"), bytes));
         }
     }
     assert!(parts.len() > 8, "{} parts", parts.len());
@@ -682,11 +676,11 @@ fn a_bundle_imports_back_with_its_patients_markers_and_gaps_and_bad_zips_are_nam
     let zip = bundle::bundle(&[
         bundle::Entry {
             path: "recordings/SITE-B-07_trial-7.csv".into(),
-            bytes: csv.clone().into_bytes(),
+            text: csv.clone(),
         },
         bundle::Entry {
             path: "processed/SITE-B-07_trial-7_angles.csv".into(),
-            bytes: angles.into_bytes(),
+            text: angles,
         },
     ])
     .unwrap();
@@ -739,15 +733,15 @@ fn a_bundle_imports_back_with_its_patients_markers_and_gaps_and_bad_zips_are_nam
         "cut.zip: this is not a zip, or the zip is damaged or cut short: nothing was imported"
     );
     let other = bundle::bundle(&[bundle::Entry {
-        path: "photos/a.jpg".into(),
-        bytes: vec![1, 2, 3],
+        path: "photos/a.txt".into(),
+        text: "not a recording".into(),
     }])
     .unwrap();
     let e = import_bundle("photos.zip", &other, 1.8e12).unwrap_err();
     assert!(e.message.contains("holds no recordings"), "{e}");
     let anonymous = bundle::bundle(&[bundle::Entry {
         path: "recordings/x.csv".into(),
-        bytes: csv.replace("# patient=SITE-B-07\n", "").into_bytes(),
+        text: csv.replace("# patient=SITE-B-07\n", ""),
     }])
     .unwrap();
     let e = import_bundle("anon.zip", &anonymous, 1.8e12).unwrap_err();

@@ -43,7 +43,7 @@ pub struct Setting {
 }
 
 /// Everything a store holds; a trial's chunks by the trial's key.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Contents {
     pub studies: Vec<Study>,
     pub patients: Vec<Patient>,
@@ -118,13 +118,13 @@ impl std::error::Error for BackupError {}
 
 /// Writes a backup record by record, compressing as it goes (the
 /// plaintext is never held whole).
-pub struct BackupWriter {
+struct BackupWriter {
     gz: GzEncoder<Vec<u8>>,
     records: u64,
 }
 
 impl BackupWriter {
-    pub fn new(header: &Header) -> Self {
+    fn new(header: &Header) -> Self {
         let mut writer = BackupWriter {
             gz: GzEncoder::new(Vec::new(), flate2::Compression::fast()),
             records: 0,
@@ -144,42 +144,66 @@ impl BackupWriter {
         self.records += 1;
     }
 
-    pub fn study(&mut self, study: &Study) {
+    fn study(&mut self, study: &Study) {
         self.record(&Line::Study(study.clone()));
     }
 
-    pub fn patient(&mut self, patient: &Patient) {
+    fn patient(&mut self, patient: &Patient) {
         self.record(&Line::Patient(patient.clone()));
     }
 
     /// A trial; its chunks follow with [`BackupWriter::chunk`].
-    pub fn trial(&mut self, trial: &Trial) {
+    fn trial(&mut self, trial: &Trial) {
         self.record(&Line::Trial(Box::new(trial.clone())));
     }
 
-    pub fn chunk(&mut self, chunk: Chunk) {
+    fn chunk(&mut self, chunk: Chunk) {
         self.record(&Line::Chunk(chunk));
     }
 
-    pub fn calibration(&mut self, record: &CalibrationRecord) {
+    fn calibration(&mut self, record: &CalibrationRecord) {
         self.record(&Line::Calibration(record.clone()));
     }
 
-    pub fn unit(&mut self, record: &UnitRecord) {
+    fn unit(&mut self, record: &UnitRecord) {
         self.record(&Line::Unit(record.clone()));
     }
 
-    pub fn setting(&mut self, setting: &Setting) {
+    fn setting(&mut self, setting: &Setting) {
         self.record(&Line::Setting(setting.clone()));
     }
 
     /// The end line, and the file's bytes (gzip).
-    pub fn finish(mut self) -> Vec<u8> {
+    fn finish(mut self) -> Vec<u8> {
         let records = self.records;
         self.line(&Line::End { records });
         // Finishing a gzip stream into a Vec cannot fail.
         self.gz.finish().unwrap_or_default()
     }
+}
+
+/// The whole of `contents` as a backup's bytes (gzip): its studies,
+/// patients, each trial followed by its chunks, calibrations, units and
+/// settings, in that order.
+pub fn write(header: &Header, contents: &Contents) -> Vec<u8> {
+    let mut writer = BackupWriter::new(header);
+    contents.studies.iter().for_each(|s| writer.study(s));
+    contents.patients.iter().for_each(|p| writer.patient(p));
+    for trial in &contents.trials {
+        writer.trial(trial);
+        let chunks = trial.id.and_then(|id| contents.chunks.get(&id));
+        chunks
+            .into_iter()
+            .flatten()
+            .for_each(|c| writer.chunk(c.clone()));
+    }
+    contents
+        .calibrations
+        .iter()
+        .for_each(|c| writer.calibration(c));
+    contents.units.iter().for_each(|u| writer.unit(u));
+    contents.settings.iter().for_each(|s| writer.setting(s));
+    writer.finish()
 }
 
 /// Reads a backup's bytes (gzip, already out of any [`Envelope`]): the
@@ -405,20 +429,6 @@ mod tests {
             }],
             ..Contents::default()
         }
-    }
-
-    fn write(header: &Header, c: &Contents) -> Vec<u8> {
-        let mut w = BackupWriter::new(header);
-        c.studies.iter().for_each(|s| w.study(s));
-        c.patients.iter().for_each(|p| w.patient(p));
-        for t in &c.trials {
-            w.trial(t);
-            for chunk in c.chunks.get(&t.id.unwrap()).into_iter().flatten() {
-                w.chunk(chunk.clone());
-            }
-        }
-        c.settings.iter().for_each(|s| w.setting(s));
-        w.finish()
     }
 
     #[test]

@@ -10,10 +10,11 @@
 
 use super::file::{Contents, Setting};
 use crate::{CalibrationRecord, Patient, Study, Trial, UnitRecord};
+use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 /// One record to store, its keys (and those it refers to) already this store's.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Write {
     Study(Study),
     Patient(Patient),
@@ -29,7 +30,7 @@ pub enum Write {
 }
 
 /// A record the store and the backup both hold, differently.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Conflict {
     /// The record, in words: `patient P-07`, `trial "Flexion" of P-07 started at 1712345678901`.
     pub what: String,
@@ -40,7 +41,7 @@ pub struct Conflict {
 }
 
 /// What a restore writes.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Plan {
     /// New records, in an order that stores what a record refers to first.
     pub writes: Vec<Write>,

@@ -15,7 +15,5 @@
 mod file;
 mod merge;
 
-pub use file::{
-    read, BackupError, BackupWriter, Contents, Envelope, Header, Setting, FORMAT, VERSION,
-};
+pub use file::{read, write, BackupError, Contents, Envelope, Header, Setting, FORMAT, VERSION};
 pub use merge::{plan, Conflict, Plan, Write};

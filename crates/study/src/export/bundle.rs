@@ -2,15 +2,18 @@
 //! CSV and processed CSV, the summary, and a note on the convention.
 
 use super::CONVENTION;
+use serde::{Deserialize, Serialize};
 use std::io::{Cursor, Write};
 use zip::write::SimpleFileOptions;
 use zip::ZipWriter;
 
-/// A file to put in the bundle.
+/// A file to put in the bundle: every file the app bundles is text (CSV).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Entry {
     /// Path inside the zip, `/`-separated.
     pub path: String,
-    pub bytes: Vec<u8>,
+    /// The file's contents, UTF-8.
+    pub text: String,
 }
 
 /// The zip's bytes: `entries`, plus `README.txt`.
@@ -25,7 +28,7 @@ processed/: angles per trial (time_s,flexion_deg,deviation_deg)\nsummary.csv: on
     )?;
     for e in entries {
         zip.start_file(e.path.as_str(), options)?;
-        zip.write_all(&e.bytes)?;
+        zip.write_all(e.text.as_bytes())?;
     }
     Ok(zip.finish()?.into_inner())
 }

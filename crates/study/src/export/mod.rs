@@ -8,10 +8,12 @@
 //! | [`summary`] | one row per trial: counts, losses, range of motion |
 //! | [`workbook`] | an XLSX workbook (summary sheet, one sheet of angles per trial) |
 //! | [`bundle`] | a zip of a patient's trials for collaborators |
+//! | [`job`] | the workbook or the zip as one value, for the app's export module |
 //!
 //! The raw Recording CSV of a trial is [`crate::assemble::recording_csv`].
 
 pub mod bundle;
+pub mod job;
 pub mod processed;
 pub mod summary;
 pub mod workbook;

@@ -6,6 +6,7 @@ use crate::model::{Chunk, Trial, TrialStatus};
 use crate::process;
 use jointlab_protocol::recording::{key, ChunkedReader, Recording, RecordingWriter, Row};
 use jointlab_protocol::summary::sensor_stats;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 
 mod bundle;
@@ -18,7 +19,7 @@ pub const MAX_MALFORMED_FRACTION: f64 = 0.05;
 pub const ROWS_PER_CHUNK: usize = 1000;
 
 /// Why a file was not imported: the file, the line (1-based) when one is to blame, and what.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ImportError {
     pub file: String,
     pub line: Option<u64>,
@@ -36,7 +37,7 @@ impl fmt::Display for ImportError {
 
 /// A validated file, ready to store: the trial (without ids) and its chunks
 /// (`trial_id` 0 until the store assigns one).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Imported {
     pub trial: Trial,
     pub chunks: Vec<Chunk>,
