@@ -3,13 +3,15 @@
 // Content-Security-Policy can forbid inline scripts altogether.
 import init from './jointlab-app.js';
 
-init({ module_or_path: './jointlab-app_bg.wasm' });
+const started = init({ module_or_path: './jointlab-app_bg.wasm' });
 
-// Offline: the service worker caches the app shell and the wasm. A new
-// version installs in the background and waits; the app shows "update
-// available" and applies it only when asked (never during a recording).
+// Offline: the service worker caches the app shell, the wasm and the
+// file module. It registers once the app has started, so its downloads
+// never compete with the first load. A new version installs in the
+// background and waits; the app shows "update available" and applies it
+// only when asked (never during a recording).
 if ('serviceWorker' in navigator) {
-  navigator.serviceWorker.register('./sw.js').then((registration) => {
+  started.then(() => navigator.serviceWorker.register('./sw.js').then((registration) => {
     const announce = () => {
       if (registration.waiting && navigator.serviceWorker.controller) {
         window.dispatchEvent(new Event('jointlab-update-available'));
@@ -24,5 +26,5 @@ if ('serviceWorker' in navigator) {
       navigator.serviceWorker.addEventListener('controllerchange', () => location.reload(), { once: true });
       registration.waiting.postMessage('skip-waiting');
     };
-  }).catch((error) => console.warn('offline mode unavailable:', error));
+  }).catch((error) => console.warn('offline mode unavailable:', error)));
 }

@@ -15,8 +15,11 @@ const ROUNDS = Number(process.env.ROUNDS ?? 5);
 const SLOWDOWN = Number(process.env.CPU_SLOWDOWN ?? 4);
 const builds = (process.argv.slice(2).length ? process.argv.slice(2) : ['dist']).map((d) => resolve(d));
 
+// The app's own wasm: the file module (jointlab-files_bg.wasm) loads on
+// the first workbook, zip, backup or compressed import, not on the first visit. Older builds had only the one.
 function wasmSize(dist) {
-  const name = readdirSync(dist).find((f) => f.endsWith('.wasm'));
+  const files = readdirSync(dist);
+  const name = files.includes('jointlab-app_bg.wasm') ? 'jointlab-app_bg.wasm' : files.find((f) => f.endsWith('.wasm'));
   const bytes = readFileSync(join(dist, name));
   return { raw: bytes.length, gzip: gzipSync(bytes, { level: 9 }).length };
 }

@@ -3,7 +3,7 @@
 //! file handed to and taken from the browser).
 
 use crate::store::{settings, Store};
-use jointlab_study::backup::{self, BackupWriter, Contents, Header, Plan, Write};
+use jointlab_study::backup::{self, Contents, Header, Plan, Write};
 
 /// The backup file's extension.
 pub const EXTENSION: &str = "jlbackup";
@@ -17,43 +17,29 @@ pub struct Written {
 
 /// Writes every record of `store` and this device's settings to one file,
 /// sealed under `passphrase` when it is not empty, and offers it as a
-/// download; `progress` hears the fraction of trials written.
+/// download; `progress` hears the fraction of trials read from the store.
 pub async fn write(
     store: &Store,
     passphrase: &str,
     mut progress: impl FnMut(f64),
 ) -> Result<Written, String> {
-    let records = store.records().await.map_err(|e| e.to_string())?;
+    let mut records = store.records().await.map_err(|e| e.to_string())?;
     let now = super::epoch_ms();
-    let mut writer = BackupWriter::new(&Header {
+    let header = Header {
         format: backup::FORMAT.into(),
         version: backup::VERSION,
         schema: crate::store::SCHEMA_VERSION,
         created_epoch_ms: now,
         app: env!("CARGO_PKG_VERSION").into(),
-    });
-    records.studies.iter().for_each(|s| writer.study(s));
-    records.patients.iter().for_each(|p| writer.patient(p));
-    let mut count = 0u64;
+    };
     let trials = records.trials.len().max(1) as f64;
-    for (k, trial) in records.trials.iter().enumerate() {
-        writer.trial(trial);
-        if let Some(id) = trial.id {
-            for chunk in store.chunks(id).await.map_err(|e| e.to_string())? {
-                count += 1;
-                writer.chunk(chunk);
-            }
-        }
+    for (k, id) in records.trials.iter().filter_map(|t| t.id).enumerate() {
+        let chunks = store.chunks(id).await.map_err(|e| e.to_string())?;
+        records.chunks.insert(id, chunks);
         progress((k + 1) as f64 / trials);
     }
-    records
-        .calibrations
-        .iter()
-        .for_each(|c| writer.calibration(c));
-    records.units.iter().for_each(|u| writer.unit(u));
-    let device = settings::backed_up();
-    device.iter().for_each(|s| writer.setting(s));
-    let mut bytes = writer.finish();
+    records.settings = settings::backed_up();
+    let mut bytes = super::file_module::write_backup(&header, &records).await?;
     if !passphrase.is_empty() {
         bytes = super::crypto::seal(passphrase, &bytes).await?;
     }
@@ -63,7 +49,7 @@ pub async fn write(
     Ok(Written {
         name,
         bytes: bytes.len(),
-        records: records.records() + count + device.len() as u64,
+        records: records.records(),
     })
 }
 
@@ -84,10 +70,11 @@ pub async fn load(file: &web_sys::File, passphrase: &str, store: &Store) -> Resu
         .await
         .map_err(|e| format!("{name}: {e}"))?;
     drop(bytes);
-    let (_, backup) = backup::read(&gzip).map_err(|e| format!("{name}: {e}"))?;
     let mut here = store.records().await.map_err(|e| e.to_string())?;
     here.settings = settings::backed_up();
-    let plan = backup::plan(&here, &backup);
+    let (backup, plan) = super::file_module::load_backup(&gzip, &here)
+        .await
+        .map_err(|e| format!("{name}: {e}"))?;
     Ok(Loaded { backup, plan })
 }
 

@@ -1,13 +1,12 @@
 //! The files a user takes away or brings in, built from the store by
 //! `jointlab-study` and handed to [`download::save`](super::download::save).
 
-use super::{download, iso_time, StudyState};
+use super::{download, file_module, iso_time, StudyState};
 use crate::store::Store;
 use jointlab_fusion::Method;
 use jointlab_study::assemble::{self, Disclosure, Identity};
-use jointlab_study::export::{
-    bundle, file_stem, processed, safe_name, summary, workbook, TrialRef,
-};
+use jointlab_study::export::job::{Job, WorkbookJob};
+use jointlab_study::export::{bundle, file_stem, processed, safe_name, summary, TrialRef};
 use jointlab_study::{process, Patient, Trial};
 use leptos::prelude::*;
 
@@ -159,10 +158,14 @@ impl StudyState {
                 for t in &p.trials {
                     series.push(angles(&p.store, t).await.ok());
                 }
-                let sheets: Vec<Option<&jointlab_fusion::AngleSeries>> =
-                    series.iter().map(Option::as_ref).collect();
-                let bytes = workbook::workbook(&p.refs(), &sheets, Method::Best.name(), disclosure)
-                    .map_err(|e| e.to_string())?;
+                let job = Job::Workbook(WorkbookJob {
+                    patient_code: p.patient.code.clone(),
+                    trials: p.trials.iter().cloned().zip(p.identities).collect(),
+                    angles: series,
+                    method_name: Method::Best.name().into(),
+                    disclosure,
+                });
+                let bytes = file_module::export(&job).await?;
                 let name = format!("{}.xlsx", safe_name(&p.patient.code));
                 download::save(
                     &name,
@@ -188,21 +191,21 @@ impl StudyState {
                     let raw = recording_text(&p.store, &p.patient, t.trial, disclosure).await?;
                     entries.push(bundle::Entry {
                         path: format!("recordings/{stem}.csv"),
-                        bytes: raw.into_bytes(),
+                        text: raw,
                     });
                     if let Ok(series) = angles(&p.store, t.trial).await {
                         let text = processed::processed_csv(t, Method::Best, &series, disclosure);
                         entries.push(bundle::Entry {
                             path: format!("processed/{stem}_angles.csv"),
-                            bytes: text.into_bytes(),
+                            text,
                         });
                     }
                 }
                 entries.push(bundle::Entry {
                     path: "summary.csv".into(),
-                    bytes: summary::summary_csv(&p.refs(), disclosure).into_bytes(),
+                    text: summary::summary_csv(&p.refs(), disclosure),
                 });
-                let bytes = bundle::bundle(&entries).map_err(|e| e.to_string())?;
+                let bytes = file_module::export(&Job::Bundle(entries)).await?;
                 let name = format!("{}_trials.zip", safe_name(&p.patient.code));
                 download::save(&name, "application/zip", &bytes)?;
                 Ok(format!("Saved {name} ({} trials).", p.trials.len()))

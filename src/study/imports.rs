@@ -5,7 +5,7 @@
 //! stored; a bad file is named with its line and nothing of it is kept.
 
 use super::file_read::bytes_of;
-use super::{epoch_ms, local_date, StudyState};
+use super::{epoch_ms, file_module, local_date, StudyState};
 use crate::store::Store;
 use jointlab_study::file_kind::{FileKind, HEAD_BYTES};
 use jointlab_study::import::{self, ImportError, Imported};
@@ -41,9 +41,13 @@ impl StudyState {
                         report.push(format!("Not imported: {name}: choose the patient it is a trial of first (a zip bundle names its own patients)"));
                         continue;
                     }
-                    (FileKind::Gzip, Some(patient)) => read_whole(&file).await.and_then(|bytes| {
-                        import::import_gzip(&name, &bytes, patient, "Imported", epoch_ms())
-                    }),
+                    (FileKind::Gzip, Some(patient)) => match read_whole(&file).await {
+                        Ok(gzip) => {
+                            file_module::import_gzip(&name, &gzip, patient, "Imported", epoch_ms())
+                                .await
+                        }
+                        Err(e) => Err(e),
+                    },
                     (FileKind::Text, Some(patient)) => read_in_slices(&file, |fraction| {
                         state.import_progress.set(Some((name.clone(), fraction)));
                     })
@@ -78,10 +82,11 @@ impl StudyState {
     async fn import_bundle(&self, store: &Store, file: &web_sys::File) -> String {
         let name = file.name();
         let now = epoch_ms();
-        let trials = match read_whole(file)
-            .await
-            .and_then(|bytes| import::import_bundle(&name, &bytes, now))
-        {
+        let imported = match read_whole(file).await {
+            Ok(zip) => file_module::import_bundle(&name, &zip, now).await,
+            Err(e) => Err(e),
+        };
+        let trials = match imported {
             Ok(trials) => trials,
             Err(e) => return format!("Not imported: {e}"),
         };

@@ -6,6 +6,7 @@ pub mod backup;
 pub mod crypto;
 pub mod download;
 pub mod exports;
+pub mod file_module;
 pub mod file_read;
 pub mod imports;
 pub mod liveness;

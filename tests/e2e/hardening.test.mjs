@@ -63,7 +63,8 @@ test('installable, works with the network gone, and asks for nothing but its own
   assert.deepEqual(foreign, [], 'no request leaves the app origin');
   assert.deepEqual(violations, [], 'the policy is never violated');
   const own = requests.filter((u) => u.startsWith(origin)).map((u) => new URL(u).pathname);
-  const staticFile = /^\/($|index\.html$|[\w.-]+\.(js|wasm|css|png|webmanifest)$)/;
+  // The build's own files; wasm-bindgen's JS snippets sit under snippets/.
+  const staticFile = /^\/($|index\.html$|(snippets\/[\w.\/-]+\/)?[\w.-]+\.(js|wasm|css|png|webmanifest)$)/;
   assert.deepEqual(own.filter((p) => !staticFile.test(p)), [], `only static files: ${own}`);
 
   // Offline: reload with the network gone; the app loads and records.

@@ -4,11 +4,34 @@
 // archive scripts/package.sh makes, unpacked and served the same way.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdtempSync } from 'node:fs';
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { gzipSync } from 'node:zlib';
 import { execFileSync } from 'node:child_process';
 import { basename, join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { ROOT, serveDist, launchBrowser, startDemo, jointlab, replayOf, pageWithFakeSerial, createPatient, chooseRecordPatient, openTrials, download } from './support.mjs';
+import { ROOT, DIST, serveDist, fetchedByPage, launchBrowser, startDemo, jointlab, replayOf, pageWithFakeSerial, createPatient, chooseRecordPatient, openTrials, download } from './support.mjs';
+
+/** The first load's wasm, gzip -9, at most (bytes): 700 KiB (issue 25). */
+const FIRST_LOAD_GZIP_MAX = 700 * 1024;
+
+test('the first load is the app alone: at most 700 KiB of gzip wasm, no file module', async () => {
+  const gzip = gzipSync(readFileSync(join(DIST, 'jointlab-app_bg.wasm')), { level: 9 }).length;
+  console.log(`first-load wasm: ${gzip} bytes gzip -9 (at most ${FIRST_LOAD_GZIP_MAX})`);
+  assert.ok(gzip <= FIRST_LOAD_GZIP_MAX, `the app's wasm is ${gzip} bytes gzip, over ${FIRST_LOAD_GZIP_MAX}`);
+  const server = await serveDist();
+  const context = await launchBrowser();
+  try {
+    const page = await context.newPage();
+    await page.goto(server.url);
+    await page.getByTestId('app-title').waitFor();
+    const fetched = await fetchedByPage(page);
+    assert.ok(fetched.some((f) => f.endsWith('/jointlab-app_bg.wasm')), `the app's wasm: ${fetched}`);
+    assert.ok(!fetched.some((f) => f.includes('jointlab-files')), `no file module before a file needs it: ${fetched}`);
+  } finally {
+    await context.close();
+    await server.close();
+  }
+});
 
 test('served from a sub-path, the app loads only from it and runs the demo', async () => {
   const server = await serveDist(undefined, '/tools/jointlab/');
@@ -66,6 +89,9 @@ test('the packaged archive, unpacked under a sub-path, records from a dongle and
     await page.getByTestId('app-title').waitFor({ timeout: 10000 });
     await openTrials(page, 'CP-HOSTED');
     await page.locator('[data-testid^="trial-"][data-status="complete"]').first().waitFor({ timeout: 5000 });
+    // The file module too: the workbook is written offline.
+    const book = await download(page, page.getByTestId('export-xlsx'));
+    assert.equal(readFileSync(book.path).subarray(0, 2).toString(), 'PK', 'an XLSX offline');
     await startDemo(page);
     await page.waitForSelector('[data-testid="live-angle"][data-state="live"]', { timeout: 30000 });
   } finally {

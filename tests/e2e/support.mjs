@@ -249,6 +249,11 @@ export async function openTrials(page, code) {
 }
 
 /** Clicks an export button and returns the downloaded file's name and text. */
+/** The URLs this page has fetched since it loaded (its resource timing). */
+export async function fetchedByPage(page) {
+  return page.evaluate(() => performance.getEntriesByType('resource').map((e) => e.name));
+}
+
 export async function download(page, locator) {
   const [file] = await Promise.all([page.waitForEvent('download'), locator.click()]);
   const path = await file.path();

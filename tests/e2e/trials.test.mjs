@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, readFileSync, writeFileSync, openSync, ftruncateSync, closeSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial, createPatient, chooseRecordPatient, openTrials, download, startDemo, wrap16 } from './support.mjs';
+import { useServedApp, screenshot, jointlab, replayOf, pageWithFakeSerial, createPatient, chooseRecordPatient, openTrials, download, fetchedByPage, startDemo, wrap16 } from './support.mjs';
 
 const app = useServedApp();
 const work = mkdtempSync(join(tmpdir(), 'jointlab-trials-'));
@@ -70,8 +70,11 @@ test('record 10 s of demo, reload, and the trial is there with the same sample c
   assert.ok(!/started_at/.test(raw.text), 'no wall-clock date by default');
   const summary = await download(page, page.getByTestId('export-summary'));
   assert.match(summary.text.split('\n')[1], /^CP-RELOAD,\d+,Shaking task,complete,/);
+  const exportModule = (urls) => urls.filter((u) => u.includes('jointlab-files'));
+  assert.deepEqual(exportModule(await fetchedByPage(page)), [], 'the CSV exports need no file module');
   const book = await download(page, page.getByTestId('export-xlsx'));
   assert.equal(readFileSync(book.path).subarray(0, 2).toString(), 'PK', 'an XLSX is a zip');
+  assert.equal(exportModule(await fetchedByPage(page)).length, 2, 'the workbook loaded the file module (its JS and wasm)');
   await page.getByTestId('export-identifying').check();
   const named = await download(page, again.getByTestId('export-csv'));
   assert.match(named.text, /^# patient_name=Ada Example$/m, 'names only on opt-in');
