@@ -1,5 +1,6 @@
 //! `jointlab simulate`, run as the real binary: the scenarios' lengths, and
-//! a `--duration` the scenario cannot give refused rather than cut short.
+//! a `--duration` the scenario cannot give refused rather than cut short,
+//! and output into a pipe closed early.
 
 mod common;
 
@@ -74,4 +75,45 @@ fn a_duration_within_the_scenario_cuts_it_and_one_beyond_is_refused() {
     ]);
     assert!(!zero.status.success());
     assert!(String::from_utf8_lossy(&zero.stderr).contains("positive"));
+}
+
+/// `jointlab ... | head` closes the pipe early: the program ends quietly,
+/// as other command-line tools do, with no panic, backtrace or message.
+#[cfg(unix)]
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::{Command, Stdio};
+    let dir = temp_dir("simulate-pipe");
+    let out = dir.to_str().unwrap();
+    jointlab_ok(&[
+        "simulate",
+        "--scenario",
+        "free-wrist",
+        "--seed",
+        "1",
+        "-o",
+        out,
+    ]);
+    // The angles of 120 s (some 400 kB) overflow any pipe's buffer, so the
+    // program is still writing when the reader goes.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_jointlab"))
+        .args(["angles", &format!("{out}/free-wrist.rec.csv")])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let ended = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&ended.stderr);
+    assert_eq!(
+        ended.status.signal(),
+        Some(libc::SIGPIPE),
+        "{:?}: {stderr}",
+        ended.status
+    );
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("Broken pipe"),
+        "{stderr}"
+    );
 }
