@@ -5,7 +5,8 @@
 
 use super::demo::DemoSource;
 use super::serial::{self, SerialError};
-use super::session::{LiveSession, LiveSnapshot, UnitHistory};
+use super::session::LiveSession;
+use super::snapshot::{LiveSnapshot, UnitHistory};
 use crate::clock::now_ms;
 use crate::study::RecordingController;
 use jointlab_fusion::Roles;

@@ -3,6 +3,7 @@
 //! | module | job |
 //! | --- | --- |
 //! | [`session`] | bytes in, sensor states and angles out (no web types; tested natively) |
+//! | [`snapshot`] | what the view draws at one instant: each sensor's light, the latest angle, the plots |
 //! | [`serial`] | the Web Serial adapter: pick, open, read, close, reconnect |
 //! | [`demo`] | the built-in simulated sensors, streaming through the same decoder path |
 //! | [`peaks`] | the peak hold: the extremes reached since the last reset |
@@ -14,5 +15,7 @@ pub mod peaks;
 pub mod sensor_warning;
 pub mod serial;
 pub mod session;
+pub mod snapshot;
 
-pub use session::{LinkState, LiveSession, LiveSnapshot, SensorView};
+pub use session::LiveSession;
+pub use snapshot::{LinkState, LiveSnapshot, SensorView};
