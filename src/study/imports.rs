@@ -41,13 +41,14 @@ impl StudyState {
                         report.push(format!("Not imported: {name}: choose the patient it is a trial of first (a zip bundle names its own patients)"));
                         continue;
                     }
-                    (FileKind::Gzip, Some(patient)) => match read_whole(&file).await {
-                        Ok(gzip) => {
+                    (FileKind::Gzip, Some(patient)) => {
+                        async {
+                            let gzip = read_whole(&file).await?;
                             file_module::import_gzip(&name, &gzip, patient, "Imported", epoch_ms())
                                 .await
                         }
-                        Err(e) => Err(e),
-                    },
+                        .await
+                    }
                     (FileKind::Text, Some(patient)) => read_in_slices(&file, |fraction| {
                         state.import_progress.set(Some((name.clone(), fraction)));
                     })
@@ -82,11 +83,11 @@ impl StudyState {
     async fn import_bundle(&self, store: &Store, file: &web_sys::File) -> String {
         let name = file.name();
         let now = epoch_ms();
-        let imported = match read_whole(file).await {
-            Ok(zip) => file_module::import_bundle(&name, &zip, now).await,
-            Err(e) => Err(e),
+        let imported = async {
+            let zip = read_whole(file).await?;
+            file_module::import_bundle(&name, &zip, now).await
         };
-        let trials = match imported {
+        let trials = match imported.await {
             Ok(trials) => trials,
             Err(e) => return format!("Not imported: {e}"),
         };
