@@ -1,7 +1,7 @@
 //! `jointlab angles RECORDING.csv [--method thesis|best] [--hand ID] [--forearm ID] [-o OUT.csv] [--history DIR]`
 
 use crate::history::{leave_calibrated_sensors, units_history};
-use crate::input::read_recording;
+use crate::input::read_input;
 use anyhow::{Context, Result};
 use jointlab_fusion::{AngleSeries, Method, Roles, RunOptions};
 use jointlab_protocol::SensorId;
@@ -48,19 +48,24 @@ pub fn run(args: &Args) -> Result<()> {
     if let Some(out) = &args.out {
         crate::input::refuse_overwriting(out, std::slice::from_ref(&args.recording))?;
     }
-    let recording = read_recording(&args.recording)?;
-    let roles = Roles::resolve(&recording, args.hand, args.forearm)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", args.recording.display()))?;
+    // The rows go straight into each sensor's series: they are not kept.
+    let (recording, rows) = read_input(&args.recording)?;
+    let roles = Roles::resolve_among(
+        rows.sensor_ids(),
+        &recording.metadata,
+        args.hand,
+        args.forearm,
+    )
+    .map_err(|e| anyhow::anyhow!("{}: {e}", args.recording.display()))?;
     // Calibrations recorded in the file's metadata apply (the keys of docs/formats.md).
-    let (input, calibration) = jointlab_study::process::calibrated_input(&recording, roles)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", args.recording.display()))?;
+    let (input, calibration) =
+        jointlab_study::process::calibrated_input_of(rows, &recording.metadata, roles)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", args.recording.display()))?;
     let mut history = match &args.history {
         Some(dir) => units_history(dir, [roles.hand, roles.forearm], &args.recording)?,
         None => Default::default(),
     };
     leave_calibrated_sensors(&mut history, &recording, roles);
-    // The rows are in `input` now, in units: only it is kept while the method runs.
-    drop(recording);
     let options = RunOptions {
         calibration,
         history,

@@ -5,14 +5,14 @@
 //! a folder; `summary` from the folder it summarises, each file's from the
 //! others.
 
-use crate::input::{read_recording, recordings_under};
+use crate::input::{read_input, recordings_under};
 use anyhow::Result;
 use jointlab_fusion::wrist::UnitEvidence;
 use jointlab_fusion::Roles;
 use jointlab_protocol::recording::Recording;
 use jointlab_protocol::SensorId;
 use jointlab_study::process::sensor_key;
-use jointlab_study::units::evidence_of_pair;
+use jointlab_study::units::evidence_of_input;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -86,8 +86,9 @@ pub fn leave_calibrated_sensors(
 
 /// Each sensor of a recording's pair with what the recording shows of it.
 fn evidence_of(path: &Path) -> Result<Vec<(SensorId, UnitEvidence)>> {
-    let recording = read_recording(path)?;
-    let roles = Roles::resolve(&recording, None, None)
+    let (recording, rows) = read_input(path)?;
+    let roles = Roles::resolve_among(rows.sensor_ids(), &recording.metadata, None, None)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    Ok(evidence_of_pair(&recording, roles).into())
+    let input = rows.into_input(recording.metadata.scale(), roles);
+    Ok(evidence_of_input(&input, roles).into())
 }

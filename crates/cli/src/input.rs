@@ -4,6 +4,7 @@
 
 use anyhow::{bail, Context, Result};
 use flate2::read::MultiGzDecoder;
+use jointlab_fusion::input::InputBuilder;
 use jointlab_protocol::recording::{self, ReadError, Recording};
 use std::fs::File;
 use std::io::{BufRead, BufReader, Read};
@@ -20,7 +21,34 @@ pub fn read_recording(path: &Path) -> Result<Recording> {
     read_capped(path, MAX_RECORDING_BYTES)
 }
 
+/// Reads a recording's rows in a stream into each sensor's series, as the
+/// methods take them; the recording returned holds the rest (metadata,
+/// malformed rows) but no rows. A file with no data row is an error.
+pub fn read_input(path: &Path) -> Result<(Recording, InputBuilder)> {
+    let mut builder = InputBuilder::default();
+    let mut rows = 0usize;
+    let head = read_capped_with(path, MAX_RECORDING_BYTES, |input| {
+        recording::read_rows(input, &mut |row| {
+            rows += 1;
+            builder.push(&row);
+        })
+    })?;
+    no_rows_is_an_error(path, &head, rows)?;
+    Ok((head, builder))
+}
+
 fn read_capped(path: &Path, cap: u64) -> Result<Recording> {
+    let recording = read_capped_with(path, cap, |input| recording::read(input))?;
+    no_rows_is_an_error(path, &recording, recording.rows.len())?;
+    Ok(recording)
+}
+
+/// `read` over the file, decompressed if it is gzip, cut at `cap` bytes.
+fn read_capped_with(
+    path: &Path,
+    cap: u64,
+    read: impl FnOnce(&mut dyn BufRead) -> Result<Recording, ReadError>,
+) -> Result<Recording> {
     let shown = path.display();
     let file = File::open(path).with_context(|| format!("{shown}: cannot open"))?;
     let mut reader = BufReader::with_capacity(1 << 16, file);
@@ -37,7 +65,7 @@ fn read_capped(path: &Path, cap: u64) -> Result<Recording> {
         Box::new(reader)
     };
     let mut input = input.take(cap + 1);
-    let read = recording::read(&mut input);
+    let read = read(&mut input);
     if input.limit() == 0 {
         bail!(
             "{shown}: more than {} MiB{}: not read as one recording (split it, or check it is one)",
@@ -49,7 +77,13 @@ fn read_capped(path: &Path, cap: u64) -> Result<Recording> {
         ReadError::Io(e) => anyhow::Error::new(e).context(format!("{shown}: cannot read")),
         ReadError::Format(e) => anyhow::anyhow!("{shown}: {e}"),
     })?;
-    if recording.rows.is_empty() {
+    Ok(recording)
+}
+
+/// A recording of no well-formed data row is refused, with what is wrong.
+fn no_rows_is_an_error(path: &Path, recording: &Recording, rows: usize) -> Result<()> {
+    let shown = path.display();
+    if rows == 0 {
         match recording.main_problem() {
             Some((reason, line)) => bail!(
                 "{shown}: no well-formed data row in the file: mostly {reason}{} ({})",
@@ -60,7 +94,7 @@ fn read_capped(path: &Path, cap: u64) -> Result<Recording> {
             None => bail!("{shown}: no data rows: not a recording"),
         }
     }
-    Ok(recording)
+    Ok(())
 }
 
 /// The recordings under `dir` (`.csv`, `.csv.gz`, searched recursively,

@@ -5,7 +5,7 @@
 
 use crate::angles::parse_method;
 use crate::history::{evidence_of_files, leave_calibrated_sensors, pooled, FoundEvidence};
-use crate::input::{read_recording, recordings_under};
+use crate::input::{read_input, recordings_under};
 use anyhow::{Context, Result};
 use jointlab_fusion::{Method, Roles, RunOptions};
 use jointlab_study::analysis::report::{ReportParams, TrialReport};
@@ -106,10 +106,14 @@ fn summarise(
     row.set("file", name);
     row.set("method", method.name());
     let result = (|| -> Result<()> {
-        let recording = read_recording(path)?;
-        let roles = Roles::resolve(&recording, None, None).map_err(|e| anyhow::anyhow!("{e}"))?;
-        let (input, calibration) = jointlab_study::process::calibrated_input(&recording, roles)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        // The rows go straight into each sensor's series: they are not kept.
+        let (recording, rows) = read_input(path)?;
+        let roles = Roles::resolve_among(rows.sensor_ids(), &recording.metadata, None, None)
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+        let stats = rows.stats();
+        let (input, calibration) =
+            jointlab_study::process::calibrated_input_of(rows, &recording.metadata, roles)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
         let side = jointlab_study::process::wrist_side(&recording.metadata)
             .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
         let mut units = history.map_or_else(Default::default, |(found, k)| {
@@ -118,9 +122,6 @@ fn summarise(
         leave_calibrated_sensors(&mut units, &recording, roles);
         let selection = Selection::of(&recording.metadata)
             .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-        let stats = jointlab_protocol::summary::sensor_stats(&recording);
-        // The rows are in `input` now, in units: only it is kept while the method runs.
-        drop(recording);
         let options = RunOptions {
             calibration,
             history: units,

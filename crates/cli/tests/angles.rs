@@ -303,7 +303,8 @@ fn out_of_memory_is_the_one_line_error() {
         dir.to_str().unwrap(),
     ]);
     let large = dir.join("session-60min.rec.csv");
-    // 30 MiB of address space: enough for a 26 s trial, not for 10 minutes.
+    // 30 MiB of address space: enough for a 26 s trial, not for 10 minutes
+    // searched from every direction (the search holds both passes' pairs).
     let limit = 30 * 1024;
     let fits = jointlab_limited(limit, &["angles", small.to_str().unwrap()]);
     assert!(
@@ -311,7 +312,15 @@ fn out_of_memory_is_the_one_line_error() {
         "the limit leaves room to run: {}",
         String::from_utf8_lossy(&fits.stderr)
     );
-    let out = jointlab_limited(limit, &["angles", large.to_str().unwrap()]);
+    let out = jointlab_limited(
+        limit,
+        &[
+            "angles",
+            large.to_str().unwrap(),
+            "--method",
+            "best-any-mounting",
+        ],
+    );
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert_eq!(stderr.lines().count(), 1, "{stderr}");

@@ -47,17 +47,23 @@ impl Default for SensorCalibration {
 impl SensorCalibration {
     /// Corrects a sensor's samples in place.
     pub fn apply(&self, series: &mut SensorSeries) {
-        for a in &mut series.accel_g {
-            for ((v, offset), scale) in a.iter_mut().zip(self.accel_offset_g).zip(self.accel_scale)
-            {
-                *v = (*v - offset) / scale;
-            }
+        series.calibrate(self);
+    }
+
+    /// One specific force corrected, g.
+    pub fn accel_g(&self, mut a: [f64; 3]) -> [f64; 3] {
+        for ((v, offset), scale) in a.iter_mut().zip(self.accel_offset_g).zip(self.accel_scale) {
+            *v = (*v - offset) / scale;
         }
-        for g in &mut series.gyro_dps {
-            for (v, bias) in g.iter_mut().zip(self.gyro_bias_dps) {
-                *v -= bias;
-            }
+        a
+    }
+
+    /// One angular rate corrected, deg/s.
+    pub fn gyro_dps(&self, mut g: [f64; 3]) -> [f64; 3] {
+        for (v, bias) in g.iter_mut().zip(self.gyro_bias_dps) {
+            *v -= bias;
         }
+        g
     }
 }
 
@@ -108,8 +114,8 @@ pub fn still_stretches(series: &SensorSeries, min_samples: usize) -> Vec<Range<u
     while start + WINDOW <= n {
         let window = start..start + WINDOW;
         let still = (0..3).all(|k| {
-            sd(series.gyro_dps[window.clone()].iter().map(|g| g[k])) < STILL_GYRO_SD_DPS
-                && sd(series.accel_g[window.clone()].iter().map(|a| a[k])) < STILL_ACCEL_SD_G
+            sd(window.clone().map(|j| series.gyro_dps(j)[k])) < STILL_GYRO_SD_DPS
+                && sd(window.clone().map(|j| series.accel_g(j)[k])) < STILL_ACCEL_SD_G
         });
         if still {
             match out.last_mut() {
@@ -123,7 +129,7 @@ pub fn still_stretches(series: &SensorSeries, min_samples: usize) -> Vec<Range<u
     out
 }
 
-fn mean3(rows: &[[f64; 3]]) -> [f64; 3] {
+fn mean3(rows: impl ExactSizeIterator<Item = [f64; 3]>) -> [f64; 3] {
     let n = rows.len() as f64;
     let mut m = [0.0; 3];
     for r in rows {
@@ -149,8 +155,8 @@ pub fn six_face(series: &SensorSeries) -> Result<SensorCalibration, CalibrationE
         .map(|r| {
             let trimmed = r.start + WINDOW..r.end - WINDOW;
             (
-                mean3(&series.accel_g[trimmed.clone()]),
-                mean3(&series.gyro_dps[trimmed.clone()]),
+                mean3(trimmed.clone().map(|j| series.accel_g(j))),
+                mean3(trimmed.clone().map(|j| series.gyro_dps(j))),
                 trimmed.len(),
             )
         })

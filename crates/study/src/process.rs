@@ -9,9 +9,10 @@
 
 use crate::model::{RangeOfMotion, Trial, WristSide};
 use jointlab_fusion::calibration::SensorCalibration;
+use jointlab_fusion::input::InputBuilder;
 use jointlab_fusion::{AngleSeries, Calibration, Method, Roles, RunOptions, TwoSensorInput};
 use jointlab_protocol::recording::{key, shortened, Metadata, Recording};
-use jointlab_protocol::SensorId;
+use jointlab_protocol::{SensorId, StreamStats};
 
 /// The metadata key of a sensor's six-face calibration.
 pub fn sensor_key(id: SensorId) -> String {
@@ -151,27 +152,39 @@ pub fn calibrated_input(
     recording: &Recording,
     roles: Roles,
 ) -> Result<(TwoSensorInput, Calibration), String> {
-    timed_in_order(recording, roles)?;
-    let mut input = TwoSensorInput::from_recording(recording, roles);
+    let mut builder = InputBuilder::default();
+    recording.rows.iter().for_each(|row| builder.push(row));
+    calibrated_input_of(builder, &recording.metadata, roles)
+}
+
+/// The same from a recording's rows read in a stream ([`InputBuilder`])
+/// and its metadata.
+pub fn calibrated_input_of(
+    builder: InputBuilder,
+    metadata: &Metadata,
+    roles: Roles,
+) -> Result<(TwoSensorInput, Calibration), String> {
+    timed_in_order(&builder.stats(), roles)?;
+    let mut input = builder.into_input(metadata.scale(), roles);
     for (id, series) in [
         (roles.hand, &mut input.hand),
         (roles.forearm, &mut input.forearm),
     ] {
-        if let Some(text) = recording.metadata.get(&sensor_key(id)) {
+        if let Some(text) = metadata.get(&sensor_key(id)) {
             parse_sensor(text)
                 .map_err(|e| format!("metadata {}: {e}", sensor_key(id)))?
                 .apply(series);
         }
     }
-    Ok((input, pair_calibration(&recording.metadata)?))
+    Ok((input, pair_calibration(metadata)?))
 }
 
 /// Refuses a recording whose hand or forearm timestamps mostly step
 /// backwards or repeat (see `StreamStats::mostly_out_of_order`): its
 /// samples cannot be put on a time axis, and angles from them would look
 /// like a measurement.
-fn timed_in_order(recording: &Recording, roles: Roles) -> Result<(), String> {
-    for (id, stats) in jointlab_protocol::summary::sensor_stats(recording) {
+fn timed_in_order(stats: &[(SensorId, StreamStats)], roles: Roles) -> Result<(), String> {
+    for &(id, stats) in stats {
         if (id == roles.hand || id == roles.forearm) && stats.mostly_out_of_order() {
             let intervals = stats.packets.saturating_sub(1);
             return Err(format!(

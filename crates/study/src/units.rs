@@ -25,8 +25,12 @@ pub fn evidence_of(
 /// What a recording shows of each unit of the pair `roles` (its raw
 /// readings: a six-face calibration in its metadata is not applied).
 pub fn evidence_of_pair(recording: &Recording, roles: Roles) -> [(SensorId, UnitEvidence); 2] {
-    let input = TwoSensorInput::from_recording(recording, roles);
-    let [hand, forearm] = wrist::unit_evidence(&input, &WristParams::default());
+    evidence_of_input(&TwoSensorInput::from_recording(recording, roles), roles)
+}
+
+/// The same from the pair's series.
+pub fn evidence_of_input(input: &TwoSensorInput, roles: Roles) -> [(SensorId, UnitEvidence); 2] {
+    let [hand, forearm] = wrist::unit_evidence(input, &WristParams::default());
     [(roles.hand, hand), (roles.forearm, forearm)]
 }
 

@@ -161,11 +161,13 @@ fn each_sensors_gap_is_timed_on_the_trials_clock() {
             if (20_000..23_000).contains(&t) {
                 continue;
             }
-            s.timestamp_ms.push(own_start_ms + t);
             // The common time base: the hand's host time, 5 s after the page's start.
-            s.aligned_ms.push(5_000.0 + t as f64);
-            s.accel_g.push([0.0, 0.0, 1.0]);
-            s.gyro_dps.push([0.0; 3]);
+            s.push(
+                own_start_ms + t,
+                5_000.0 + t as f64,
+                [0.0, 0.0, 1.0],
+                [0.0; 3],
+            );
         }
         s
     };
@@ -225,7 +227,7 @@ fn samples_flagged_as_imu_errors_are_left_out_and_said_in_words() {
     assert_eq!(input.hand.len() + flagged, hand_rows);
     assert_eq!(input.hand.imu_error_ms.len(), 40);
     assert!(
-        input.hand.gyro_dps.iter().all(|g| g[0] < 1000.0),
+        input.hand.gyros().all(|g| g[0] < 1000.0),
         "no frozen value kept"
     );
     // The same as the recording without those rows.

@@ -61,7 +61,7 @@ impl TrialAnalysis {
         let thesis = Method::Thesis.run(&input, &options);
         // Both sensors on the common time base (each has its own clock),
         // from the first hand sample, as the flexion's time axis.
-        let first_ms = input.hand.aligned_ms.first().copied().unwrap_or(0.0);
+        let first_ms = input.hand.aligned().next().unwrap_or(0.0);
         let clip_dps = wrist::gyro_clip_dps(&input.scale);
         let own = |s: &SensorSeries| -> Vec<(f64, f64)> {
             wrist::track_series(s, &WristParams::default(), clip_dps)

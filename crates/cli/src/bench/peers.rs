@@ -58,17 +58,17 @@ fn si_table(input: &TwoSensorInput) -> String {
     let f = &input.forearm;
     let mut next = 0;
     for (k, time_s) in input.hand_time_s().enumerate() {
-        let t = input.hand.aligned_ms[k];
-        while next < f.len() && f.aligned_ms[next] < t {
+        let t = input.hand.aligned_ms(k);
+        while next < f.len() && f.aligned_ms(next) < t {
             next += 1;
         }
         let (a, b, w) = match next {
             0 => (0, 0, 0.0),
             n if n == f.len() => (n - 1, n - 1, 0.0),
             n => {
-                let span = f.aligned_ms[n] - f.aligned_ms[n - 1];
+                let span = f.aligned_ms(n) - f.aligned_ms(n - 1);
                 let w = if span > 0.0 {
-                    (t - f.aligned_ms[n - 1]) / span
+                    (t - f.aligned_ms(n - 1)) / span
                 } else {
                     1.0
                 };
@@ -78,10 +78,10 @@ fn si_table(input: &TwoSensorInput) -> String {
         let lerp = |x: [f64; 3], y: [f64; 3]| -> [f64; 3] {
             std::array::from_fn(|i| x[i] + (y[i] - x[i]) * w)
         };
-        let hg = input.hand.gyro_dps[k].map(f64::to_radians);
-        let ha = input.hand.accel_g[k].map(|v| v * STANDARD_GRAVITY_M_S2);
-        let fg = lerp(f.gyro_dps[a], f.gyro_dps[b]).map(f64::to_radians);
-        let fa = lerp(f.accel_g[a], f.accel_g[b]).map(|v| v * STANDARD_GRAVITY_M_S2);
+        let hg = input.hand.gyro_dps(k).map(f64::to_radians);
+        let ha = input.hand.accel_g(k).map(|v| v * STANDARD_GRAVITY_M_S2);
+        let fg = lerp(f.gyro_dps(a), f.gyro_dps(b)).map(f64::to_radians);
+        let fa = lerp(f.accel_g(a), f.accel_g(b)).map(|v| v * STANDARD_GRAVITY_M_S2);
         let _ = write!(out, "{time_s:.6}");
         for v in hg.iter().chain(&ha).chain(&fg).chain(&fa) {
             let _ = write!(out, ",{v:.12e}");

@@ -91,15 +91,17 @@ pub fn sensor_angles(series: &SensorSeries, params: &ThesisParams) -> SensorAngl
         .iter()
         .map(|&t| t as f64 / 1000.0)
         .collect();
-    let drift = drift::static_drift(&series.gyro_dps, params);
+    let gyro_dps: Vec<[f64; 3]> = series.gyros().collect();
+    let drift = drift::static_drift(&gyro_dps, params);
     let axis = |k: usize| -> Vec<f64> {
-        let raw: Vec<f64> = series.gyro_dps.iter().map(|g| g[k]).collect();
+        let raw: Vec<f64> = gyro_dps.iter().map(|g| g[k]).collect();
         savgol::savitzky_golay_5(&raw)
             .into_iter()
             .map(|w| w - drift[k])
             .collect()
     };
-    let planes = projection::projected_angles(&series.accel_g);
+    let accel_g: Vec<[f64; 3]> = series.accels().collect();
+    let planes = projection::projected_angles(&accel_g);
     let mut zx: Vec<f64> = planes.iter().map(|p| p.zx_deg).collect();
     let mut xy: Vec<f64> = planes.iter().map(|p| -p.yx_deg).collect();
     projection::fix_sign_flips(&mut zx, params.sign_flip_threshold_deg);
@@ -122,11 +124,12 @@ pub fn run(input: &TwoSensorInput, params: &ThesisParams) -> AngleSeries {
     }
     let hand = sensor_angles(&input.hand, params);
     let forearm = sensor_angles(&input.forearm, params);
-    let times = &input.hand.aligned_ms;
+    let times: Vec<f64> = input.hand.aligned().collect();
+    let forearm_times: Vec<f64> = input.forearm.aligned().collect();
     let forearm_y =
-        interpolate::interpolate_next_point(&input.forearm.aligned_ms, &forearm.about_y_deg, times);
+        interpolate::interpolate_next_point(&forearm_times, &forearm.about_y_deg, &times);
     let forearm_z =
-        interpolate::interpolate_next_point(&input.forearm.aligned_ms, &forearm.about_z_deg, times);
+        interpolate::interpolate_next_point(&forearm_times, &forearm.about_z_deg, &times);
     let no_offsets = ThesisParams {
         table_offset_deg: 0.0,
         placement_offset_deg: 0.0,
@@ -187,10 +190,12 @@ mod streaming_tests {
                 40.0 / 0.7 * libm::cos((t - 5000.0) / 700.0 + phase)
             };
             let a = (90.0 + angle).to_radians();
-            s.timestamp_ms.push(k as i64 * 10);
-            s.aligned_ms.push(t + offset_ms);
-            s.accel_g.push([libm::cos(a), 0.01, libm::sin(a)]);
-            s.gyro_dps.push([0.1, rate + 0.7, -0.2]);
+            s.push(
+                k as i64 * 10,
+                t + offset_ms,
+                [libm::cos(a), 0.01, libm::sin(a)],
+                [0.1, rate + 0.7, -0.2],
+            );
         }
         s
     }

@@ -55,7 +55,7 @@ pub fn track_series(
 ) -> Vec<SensorEstimate> {
     let mut tracker = SensorTracker::new(*params, clip_dps);
     let mut estimates = Vec::with_capacity(series.len());
-    let first_ms = series.aligned_ms.first().copied().unwrap_or(0.0);
+    let first_ms = series.aligned().next().unwrap_or(0.0);
     for k in 0..series.len() {
         let sample = series.stream_sample(k);
         let time_s = (sample.aligned_ms - first_ms) / 1000.0;

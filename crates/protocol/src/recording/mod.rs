@@ -35,7 +35,7 @@ mod write;
 pub use metadata::{shortened, Metadata, QUOTED_CHARS};
 pub use parse::{Item, RecordingError, RecordingParser, Row, MAX_FILE_LINE_BYTES};
 #[cfg(feature = "std")]
-pub use read::{read, ReadError};
+pub use read::{read, read_rows, ReadError};
 pub use read::{ChunkedReader, RecordingBuilder};
 pub use write::{has_status_columns, RecordingWriter};
 
@@ -144,6 +144,21 @@ mod tests {
         assert_eq!(rec.rows[0].host_ms, Some(181751.8));
         assert_eq!(rec.rows[1].host_ms, None);
         assert_eq!(rec.rows[1].packet.timestamp_ms, -5);
+    }
+
+    #[cfg(feature = "std")]
+    #[test]
+    fn rows_read_in_a_stream_are_the_rows_read_whole() {
+        let text = format!(
+            "{EXAMPLE}12,7,1,2\nnot a row\n{}",
+            EXAMPLE.lines().last().unwrap()
+        );
+        let whole = read(text.as_bytes()).unwrap();
+        let mut rows = Vec::new();
+        let head = read_rows(text.as_bytes(), &mut |row| rows.push(row)).unwrap();
+        assert!(!whole.rows.is_empty() && whole.malformed.total() == 2);
+        assert_eq!(rows, whole.rows);
+        assert_eq!(Recording { rows, ..head }, whole);
     }
 
     #[test]

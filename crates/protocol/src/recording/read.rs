@@ -1,7 +1,7 @@
 //! Reading a whole file: bounded lines, chunks as the browser hands them,
 //! and the recording they build.
 
-use super::parse::{Item, RecordingError, RecordingParser, MAX_FILE_LINE_BYTES};
+use super::parse::{Item, RecordingError, RecordingParser, Row, MAX_FILE_LINE_BYTES};
 use super::Recording;
 use alloc::vec::Vec;
 #[cfg(feature = "std")]
@@ -17,7 +17,9 @@ pub struct RecordingBuilder {
 impl RecordingBuilder {
     pub fn line(&mut self, line: &[u8]) -> Result<(), RecordingError> {
         let item = self.parser.parse_line(line)?;
-        self.take(item);
+        if let Some(row) = self.take(item) {
+            self.recording.rows.push(row);
+        }
         Ok(())
     }
 
@@ -28,9 +30,17 @@ impl RecordingBuilder {
         Ok(())
     }
 
-    fn take(&mut self, item: Item) {
+    /// A line whose row, if it is one, goes to the caller instead of the recording.
+    #[cfg(feature = "std")]
+    fn line_row(&mut self, line: &[u8]) -> Result<Option<Row>, RecordingError> {
+        let item = self.parser.parse_line(line)?;
+        Ok(self.take(item))
+    }
+
+    /// Counts a malformed row; gives a row back.
+    fn take(&mut self, item: Item) -> Option<Row> {
         match item {
-            Item::Row(row) => self.recording.rows.push(row),
+            Item::Row(row) => return Some(row),
             Item::Malformed(reason) => {
                 self.recording.malformed.add(reason);
                 if self.recording.malformed_lines.len() < Recording::MALFORMED_LINES_KEPT {
@@ -41,6 +51,7 @@ impl RecordingBuilder {
             }
             Item::Metadata | Item::Header | Item::Skipped => {}
         }
+        None
     }
 
     pub fn finish(mut self) -> Recording {
@@ -128,6 +139,26 @@ pub fn read(mut input: impl std::io::BufRead) -> Result<Recording, ReadError> {
             builder.cut_line(&line)?;
         } else {
             builder.line(&line)?;
+        }
+    }
+    Ok(builder.finish())
+}
+
+/// Reads a recording from any buffered reader as [`read`] does, but hands
+/// each row to `row` as it is read instead of keeping it: the recording
+/// returned has no rows, and the memory held is one line's.
+#[cfg(feature = "std")]
+pub fn read_rows(
+    mut input: impl std::io::BufRead,
+    row: &mut impl FnMut(Row),
+) -> Result<Recording, ReadError> {
+    let mut builder = RecordingBuilder::default();
+    let mut line = Vec::with_capacity(128);
+    while let Some(cut) = read_bounded_line(&mut input, &mut line, MAX_FILE_LINE_BYTES)? {
+        if cut {
+            builder.cut_line(&line)?;
+        } else if let Some(r) = builder.line_row(&line)? {
+            row(r);
         }
     }
     Ok(builder.finish())

@@ -109,12 +109,12 @@ pub fn flags(trial: Option<&Trial>, input: &TwoSensorInput, series: &AngleSeries
     // A sample's place in the trial, s: the hand's own clock from its first
     // sample (the output's time base); the forearm's through the common time
     // base, since its own clock starts anywhere.
-    let hand_first_aligned = input.hand.aligned_ms.first().copied();
+    let hand_first_aligned = input.hand.aligned().next();
     let trial_s = |s: &jointlab_fusion::SensorSeries, k: usize| -> f64 {
         if std::ptr::eq(s, &input.hand) {
             (s.timestamp_ms[k] - first_ms) as f64 / 1000.0
         } else {
-            match (s.aligned_ms.get(k), hand_first_aligned) {
+            match ((k < s.len()).then(|| s.aligned_ms(k)), hand_first_aligned) {
                 (Some(at), Some(first)) => (at - first) / 1000.0,
                 _ => (s.timestamp_ms[k] - s.timestamp_ms[0]) as f64 / 1000.0,
             }
@@ -139,8 +139,8 @@ pub fn flags(trial: Option<&Trial>, input: &TwoSensorInput, series: &AngleSeries
         for (first, last, count) in imu_error_episodes(&s.imu_error_ms) {
             // On the hand's clock from its first kept sample; the forearm's
             // through its first sample's place on the common time base.
-            let place = |own_ms: i64| match (s.timestamp_ms.first(), s.aligned_ms.first()) {
-                (Some(&own0), Some(&aligned0)) => {
+            let place = |own_ms: i64| match (s.timestamp_ms.first(), s.aligned().next()) {
+                (Some(&own0), Some(aligned0)) => {
                     let aligned = aligned0 + (own_ms - own0) as f64;
                     if std::ptr::eq(s, &input.hand) {
                         (own_ms - first_ms) as f64 / 1000.0
@@ -218,7 +218,7 @@ const EPISODE_GAP_SAMPLES: usize = 100;
 
 fn saturation_episodes(s: &SensorSeries, limit_dps: f64) -> Vec<Episode> {
     let mut episodes: Vec<Episode> = Vec::new();
-    for (k, g) in s.gyro_dps.iter().enumerate() {
+    for (k, g) in s.gyros().enumerate() {
         if !g.iter().any(|v| v.abs() >= limit_dps) {
             continue;
         }
@@ -247,11 +247,11 @@ fn deviation_shift_at_rest(
     const REST_SAMPLES: usize = 100;
     let still = |g: &[f64; 3]| g.iter().map(|v| v * v).sum::<f64>().sqrt() < STILL_DPS;
     // The hand sensor's gyro decides (the series is on its samples).
-    let n = series.samples.len().min(input.hand.gyro_dps.len());
+    let n = series.samples.len().min(input.hand.len());
     let mut rests: Vec<(usize, usize)> = Vec::new();
     let mut run_start = None;
     for k in 0..n {
-        match (still(&input.hand.gyro_dps[k]), run_start) {
+        match (still(&input.hand.gyro_dps(k)), run_start) {
             (true, None) => run_start = Some(k),
             (false, Some(a)) => {
                 if k - a >= REST_SAMPLES {

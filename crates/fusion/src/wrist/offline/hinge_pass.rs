@@ -15,13 +15,45 @@ const HINGE_FIT_SAMPLES: usize = 6000;
 
 /// The hinge fit on the pass's pairs, thinned.
 pub(super) fn fit_hinge(pairs: &[(SensorEstimate, ForearmAt)]) -> HingeFit {
-    let stride = pairs.len().div_ceil(HINGE_FIT_SAMPLES).max(1);
-    let samples: Vec<HingeSample> = pairs
-        .iter()
-        .step_by(stride)
-        .map(|(h, f)| HingeSample::of_pair(h, f))
-        .collect();
-    hinge::fit_axes(&samples)
+    let mut thinning = HingeThinning::new(pairs.len());
+    pairs.iter().for_each(|pair| thinning.push(pair));
+    thinning.fit()
+}
+
+/// The pairs of a pass the hinge fit takes, as the pass gives them: at
+/// most [`HINGE_FIT_SAMPLES`], evenly spaced.
+pub(super) struct HingeThinning {
+    stride: usize,
+    seen: usize,
+    expected: usize,
+    samples: Vec<HingeSample>,
+}
+
+impl HingeThinning {
+    /// For a pass of `pairs` pairs.
+    pub(super) fn new(pairs: usize) -> Self {
+        Self {
+            stride: pairs.div_ceil(HINGE_FIT_SAMPLES).max(1),
+            seen: 0,
+            expected: pairs,
+            samples: Vec::with_capacity(pairs.min(HINGE_FIT_SAMPLES)),
+        }
+    }
+
+    pub(super) fn push(&mut self, (h, f): &(SensorEstimate, ForearmAt)) {
+        if self.seen % self.stride == 0 {
+            self.samples.push(HingeSample::of_pair(h, f));
+        }
+        self.seen += 1;
+    }
+
+    pub(super) fn fit(self) -> HingeFit {
+        debug_assert_eq!(
+            self.seen, self.expected,
+            "the pass gave another number of pairs"
+        );
+        hinge::fit_axes(&self.samples)
+    }
 }
 
 /// A hinge's axes made ready for its angle.

@@ -1,12 +1,14 @@
 //! Each sensor's estimator over the whole trial: the end biases, the
 //! backward pass from them, the forward pass from what it found, each
-//! hand estimate paired with the forearm at its instant.
+//! hand estimate paired with the forearm at its instant as the two
+//! estimators go, so a pass holds a few estimates, not the trial's.
 
 use crate::input::{SensorSeries, StreamSample, TwoSensorInput};
 use crate::wrist::combine::ForearmAt;
 use crate::wrist::selfcal::SelfCalibration;
 use crate::wrist::sensor::{SensorEstimate, SensorTracker};
 use crate::wrist::WristParams;
+use alloc::collections::VecDeque;
 use alloc::vec::Vec;
 use glam::DVec3;
 
@@ -16,148 +18,201 @@ enum Direction {
     Backward,
 }
 
-/// The pairs of the backward pass (from each gyroscope's bias at the
-/// trial's end) and of the forward pass after it (from the bias the
-/// backward one found at the start), [forward, backward].
-#[allow(clippy::type_complexity)]
-pub(super) fn paired_passes(
-    input: &TwoSensorInput,
-    params: &WristParams,
-    calibrations: &[SelfCalibration; 2],
-) -> (
-    Vec<(SensorEstimate, ForearmAt)>,
-    Vec<(SensorEstimate, ForearmAt)>,
-) {
-    let end_biases = end_biases(input, params, calibrations);
-    let backward = sensor_pass(
-        input,
-        params,
-        calibrations,
-        Direction::Backward,
-        Some(end_biases.map(|b| -b)),
-    );
-    // A pass keeps its pairs alone (the hand's estimates are paired as
-    // they come, the forearm's dropped after): a trial's memory is its pairs.
-    let forward = sensor_pass(
-        input,
-        params,
-        calibrations,
-        Direction::Forward,
-        Some(backward.biases.map(|b| -b)),
-    );
-    (forward.pairs, backward.pairs)
+/// A pair as a pass gives it: the hand's estimate and the forearm at its instant.
+pub(super) type Pair = (SensorEstimate, ForearmAt);
+
+/// The two passes over a trial, run as often as their users need them:
+/// each run gives the same pairs. The backward pass starts from each
+/// gyroscope's bias at the trial's end; the forward pass from the bias
+/// the backward one found at the start.
+pub(super) struct Passes<'a> {
+    input: &'a TwoSensorInput,
+    params: WristParams,
+    calibrations: [SelfCalibration; 2],
+    end_biases: [DVec3; 2],
+    start_biases: [DVec3; 2],
 }
 
-/// One pass: each hand estimate paired with the forearm at its instant,
-/// in the pass's time order.
-struct SensorPass {
-    pairs: Vec<(SensorEstimate, ForearmAt)>,
-    /// [hand, forearm] biases at the pass's end, rad/s (pass time direction).
-    biases: [DVec3; 2],
+impl<'a> Passes<'a> {
+    /// Learns the end biases and runs the backward pass once for the start biases.
+    pub(super) fn new(
+        input: &'a TwoSensorInput,
+        params: &WristParams,
+        calibrations: &[SelfCalibration; 2],
+    ) -> Self {
+        let mut passes = Passes {
+            input,
+            params: *params,
+            calibrations: *calibrations,
+            end_biases: end_biases(input, params, calibrations),
+            start_biases: [DVec3::ZERO; 2],
+        };
+        // The biases need no pairs: each estimator runs on its own.
+        let initial = passes.end_biases.map(|b| -b);
+        let clip_dps = crate::wrist::gyro_clip_dps(&input.scale);
+        passes.start_biases = [(&input.hand, 0), (&input.forearm, 1)].map(|(series, k)| {
+            let mut tracker = SensorTracker::new(passes.params, clip_dps)
+                .with_calibration(passes.calibrations[k])
+                .with_initial_bias(initial[k]);
+            for j in (0..series.len()).rev() {
+                tracker.push(take(series, j, Direction::Backward), 0.0, &mut |_| {});
+            }
+            tracker.flush(&mut |_| {});
+            -tracker.bias_rad_s()
+        });
+        passes
+    }
+
+    /// The backward pass, each pair to `pair` in reverse time order; the
+    /// [hand, forearm] biases at the trial's start (pass time direction, rad/s).
+    pub(super) fn backward(&self, pair: &mut impl FnMut(&Pair)) -> [DVec3; 2] {
+        let initial = self.end_biases.map(|b| -b);
+        sensor_pass(self, Direction::Backward, initial, pair)
+    }
+
+    /// The forward pass, each pair to `pair` in time order.
+    pub(super) fn forward(&self, pair: &mut impl FnMut(&Pair)) {
+        sensor_pass(self, Direction::Forward, self.start_biases, pair);
+    }
+
+    /// Both passes' pairs, each in its own time order: [forward, backward].
+    pub(super) fn collect(&self) -> (Vec<Pair>, Vec<Pair>) {
+        let mut backward = Vec::with_capacity(self.pair_count());
+        self.backward(&mut |p| backward.push(*p));
+        let mut forward = Vec::with_capacity(self.pair_count());
+        self.forward(&mut |p| forward.push(*p));
+        (forward, backward)
+    }
+
+    /// How many pairs a pass gives: one per hand sample, none without a forearm.
+    pub(super) fn pair_count(&self) -> usize {
+        if self.input.forearm.is_empty() {
+            0
+        } else {
+            self.input.hand.len()
+        }
+    }
+
+    /// The same passes with other estimator settings.
+    pub(super) fn with_params(&self, params: &WristParams) -> Passes<'a> {
+        Passes::new(self.input, params, &self.calibrations)
+    }
+}
+
+/// A sensor's estimates in the pass's order, made as they are asked for.
+struct EstimateFeed<'a> {
+    series: &'a SensorSeries,
+    tracker: SensorTracker,
+    direction: Direction,
+    /// Samples pushed so far.
+    pushed: usize,
+    made: VecDeque<SensorEstimate>,
+    flushed: bool,
+}
+
+impl EstimateFeed<'_> {
+    fn next(&mut self) -> Option<SensorEstimate> {
+        while self.made.is_empty() && !self.flushed {
+            let made = &mut self.made;
+            if self.pushed < self.series.len() {
+                let k = match self.direction {
+                    Direction::Forward => self.pushed,
+                    Direction::Backward => self.series.len() - 1 - self.pushed,
+                };
+                self.pushed += 1;
+                let sample = take(self.series, k, self.direction);
+                self.tracker.push(sample, 0.0, &mut |e| made.push_back(e));
+            } else {
+                self.tracker.flush(&mut |e| made.push_back(e));
+                self.flushed = true;
+            }
+        }
+        self.made.pop_front()
+    }
 }
 
 /// Pairs each hand estimate, as the hand's estimator gives them, with the
 /// forearm at its instant: interpolated between the forearm estimates
 /// around it on the common time base, held at the ends.
 struct Pairer<'a> {
-    forearm: &'a [SensorEstimate],
-    next: usize,
+    forearm: EstimateFeed<'a>,
+    /// The last forearm estimate before the hand's instant.
+    before: Option<SensorEstimate>,
+    /// The first at or after it (`None` past the forearm's end).
+    after: Option<SensorEstimate>,
 }
 
 impl Pairer<'_> {
-    fn pair(&mut self, h: SensorEstimate) -> (SensorEstimate, ForearmAt) {
-        let forearm = self.forearm;
-        while self.next < forearm.len() && forearm[self.next].aligned_ms < h.aligned_ms {
-            self.next += 1;
+    fn pair(&mut self, h: SensorEstimate) -> Pair {
+        while let Some(a) = self.after.filter(|a| a.aligned_ms < h.aligned_ms) {
+            self.before = Some(a);
+            self.after = self.forearm.next();
         }
-        let at = match self.next {
-            0 => ForearmAt::from_estimate(&forearm[0], forearm[0].orientation),
-            next if next == forearm.len() => {
-                let last = &forearm[next - 1];
-                ForearmAt::from_estimate(last, last.orientation)
-            }
-            next => {
-                let (a, b) = (&forearm[next - 1], &forearm[next]);
+        let at = match (self.before, self.after) {
+            (Some(a), Some(b)) => {
                 let f = if b.aligned_ms > a.aligned_ms {
                     (h.aligned_ms - a.aligned_ms) / (b.aligned_ms - a.aligned_ms)
                 } else {
                     1.0
                 };
-                ForearmAt::between(a, b, f)
+                ForearmAt::between(&a, &b, f)
             }
+            (Some(e), None) | (None, Some(e)) => ForearmAt::from_estimate(&e, e.orientation),
+            (None, None) => unreachable!("a pairer starts with a forearm estimate"),
         };
         (h, at)
     }
 }
 
 /// Each sensor's estimator over its series in the given direction, from
-/// the given [hand, forearm] biases when known. Backwards, time runs from
+/// the given [hand, forearm] biases, every pair to `pair`; the biases at
+/// the pass's end (pass time direction, rad/s). Backwards, time runs from
 /// the end: times negated, rates negated, the same filter.
 fn sensor_pass(
-    input: &TwoSensorInput,
-    params: &WristParams,
-    calibrations: &[SelfCalibration; 2],
+    passes: &Passes,
     direction: Direction,
-    initial_biases: Option<[DVec3; 2]>,
-) -> SensorPass {
+    initial_biases: [DVec3; 2],
+    pair: &mut impl FnMut(&Pair),
+) -> [DVec3; 2] {
+    let input = passes.input;
     let clip_dps = crate::wrist::gyro_clip_dps(&input.scale);
-    let times: Vec<f64> = input.hand_time_s().collect();
-    let tracker = |calibration: SelfCalibration, initial: Option<DVec3>| {
-        let tracker = SensorTracker::new(*params, clip_dps).with_calibration(calibration);
-        match initial {
-            Some(bias) => tracker.with_initial_bias(bias),
-            None => tracker,
-        }
+    let tracker = |calibration: SelfCalibration, initial: DVec3| {
+        SensorTracker::new(passes.params, clip_dps)
+            .with_calibration(calibration)
+            .with_initial_bias(initial)
     };
-    // The forearm's estimates are kept; the hand's are paired as they come.
-    let mut forearm_tracker = tracker(calibrations[1], initial_biases.map(|b| b[1]));
-    let mut forearm = Vec::with_capacity(input.forearm.len());
-    track_pass(
-        &input.forearm,
-        &mut forearm_tracker,
-        None,
+    let mut forearm = EstimateFeed {
+        series: &input.forearm,
+        tracker: tracker(passes.calibrations[1], initial_biases[1]),
         direction,
-        &mut |e| forearm.push(e),
-    );
-    let mut hand_tracker = tracker(calibrations[0], initial_biases.map(|b| b[0]));
-    let mut pairs = Vec::with_capacity(input.hand.len());
-    if !forearm.is_empty() {
-        let mut pairer = Pairer {
-            forearm: &forearm,
-            next: 0,
-        };
-        track_pass(
-            &input.hand,
-            &mut hand_tracker,
-            Some(&times),
-            direction,
-            &mut |e| pairs.push(pairer.pair(e)),
-        );
-    }
-    SensorPass {
-        pairs,
-        biases: [hand_tracker.bias_rad_s(), forearm_tracker.bias_rad_s()],
-    }
-}
-
-/// Each sample of `series` in the pass's order through `tracker` (the
-/// hand's with its output times), every estimate to `emit`.
-fn track_pass(
-    series: &SensorSeries,
-    tracker: &mut SensorTracker,
-    times: Option<&[f64]>,
-    direction: Direction,
-    emit: &mut impl FnMut(SensorEstimate),
-) {
-    let mut feed = |k: usize| {
-        let time_s = times.map_or(0.0, |t| t[k]);
-        tracker.push(take(series, k, direction), time_s, emit);
+        pushed: 0,
+        made: VecDeque::new(),
+        flushed: false,
     };
-    match direction {
-        Direction::Forward => (0..series.len()).for_each(&mut feed),
-        Direction::Backward => (0..series.len()).rev().for_each(&mut feed),
+    let mut hand_tracker = tracker(passes.calibrations[0], initial_biases[0]);
+    if let Some(first) = forearm.next() {
+        let mut pairer = Pairer {
+            forearm,
+            before: None,
+            after: Some(first),
+        };
+        let first_ms = input.hand.timestamp_ms.first().copied().unwrap_or(0);
+        let hand = &input.hand;
+        let mut emit = |e: SensorEstimate| pair(&pairer.pair(e));
+        let mut feed = |k: usize| {
+            let time_s = (hand.timestamp_ms[k] - first_ms) as f64 / 1000.0;
+            hand_tracker.push(take(hand, k, direction), time_s, &mut emit);
+        };
+        match direction {
+            Direction::Forward => (0..hand.len()).for_each(&mut feed),
+            Direction::Backward => (0..hand.len()).rev().for_each(&mut feed),
+        }
+        hand_tracker.flush(&mut emit);
+        // The forearm's estimator runs to its end, as its bias is asked for.
+        while pairer.forearm.next().is_some() {}
+        forearm = pairer.forearm;
     }
-    tracker.flush(emit);
+    [hand_tracker.bias_rad_s(), forearm.tracker.bias_rad_s()]
 }
 
 /// The first pass needs only the biases at the trial's end: it runs over
@@ -201,7 +256,7 @@ fn take(series: &SensorSeries, k: usize, direction: Direction) -> StreamSample {
         Direction::Backward => StreamSample {
             own_ms: -s.own_ms,
             aligned_ms: -s.aligned_ms,
-            gyro_dps: series.gyro_dps[(k + 1).min(series.len() - 1)].map(|v| -v),
+            gyro_dps: series.gyro_dps((k + 1).min(series.len() - 1)).map(|v| -v),
             ..s
         },
     }

@@ -65,22 +65,54 @@ fn axis_samples(
     mounting: Mounting,
     stride_ms: f64,
 ) -> Vec<AxisSample> {
-    let mut combiner = Combiner::new(*params, mounting);
-    let mut next_ms = f64::NEG_INFINITY;
-    let mut samples = Vec::new();
-    for (h, f) in pairs {
-        let confidence = combiner.track_heading(h, f);
-        if h.own_ms >= next_ms && confidence > 0.5 {
-            next_ms = h.own_ms + stride_ms;
-            samples.push(AxisSample {
+    let mut thinning = AxisThinning::with_stride(params, mounting, stride_ms);
+    pairs.iter().for_each(|pair| thinning.push(pair));
+    thinning.samples
+}
+
+/// The axis fit's samples taken from a pass as it goes: confident pairs,
+/// a stride apart, with the heading tracked under a mounting.
+pub(super) struct AxisThinning {
+    combiner: Combiner,
+    start: Mounting,
+    stride_ms: f64,
+    next_ms: f64,
+    samples: Vec<AxisSample>,
+}
+
+impl AxisThinning {
+    /// For the fit from `start` ([`refine_axes`]).
+    pub(super) fn new(params: &WristParams, start: Mounting) -> Self {
+        Self::with_stride(params, start, AXIS_FIT_STRIDE_MS)
+    }
+
+    fn with_stride(params: &WristParams, start: Mounting, stride_ms: f64) -> Self {
+        Self {
+            combiner: Combiner::new(*params, start),
+            start,
+            stride_ms,
+            next_ms: f64::NEG_INFINITY,
+            samples: Vec::new(),
+        }
+    }
+
+    pub(super) fn push(&mut self, (h, f): &(SensorEstimate, ForearmAt)) {
+        let confidence = self.combiner.track_heading(h, f);
+        if h.own_ms >= self.next_ms && confidence > 0.5 {
+            self.next_ms = h.own_ms + self.stride_ms;
+            self.samples.push(AxisSample {
                 time_s: h.own_ms / 1000.0,
                 forearm: f.orientation,
                 hand: h.orientation,
-                heading_rad: combiner.heading_rad().unwrap_or(0.0),
+                heading_rad: self.combiner.heading_rad().unwrap_or(0.0),
             });
         }
     }
-    samples
+
+    /// The fit from the start on the samples taken ([`refine_axes`]).
+    pub(super) fn estimate(&self) -> AxisEstimate {
+        axes::estimate(&self.samples, self.start, &AxisParams::default())
+    }
 }
 
 /// The axis fit from `start` (the knots start from the heading tracked
@@ -90,8 +122,9 @@ pub(super) fn refine_axes(
     params: &WristParams,
     start: Mounting,
 ) -> AxisEstimate {
-    let samples = axis_samples(pairs, params, start, AXIS_FIT_STRIDE_MS);
-    axes::estimate(&samples, start, &AxisParams::default())
+    let mut thinning = AxisThinning::new(params, start);
+    pairs.iter().for_each(|pair| thinning.push(pair));
+    thinning.estimate()
 }
 
 /// The search from every direction: a quick fit from each start on sparse

@@ -183,8 +183,8 @@ fn blocks_of(series: &SensorSeries, clip_dps: f64, bias_dps: DVec3) -> Vec<Block
         .filter_map(|k| {
             blocker.push(
                 series.timestamp_ms[k] as f64 / 1000.0,
-                series.accel_g[k],
-                series.gyro_dps[k],
+                series.accel_g(k),
+                series.gyro_dps(k),
             )
         })
         .collect()
@@ -220,11 +220,12 @@ mod tests {
             q = (q * DQuat::from_scaled_axis(rate * DEG * 0.01)).normalize();
             let up = q.inverse() * DVec3::Z;
             let measured = accel.distort(up);
-            s.timestamp_ms.push(k as i64 * 10);
-            s.aligned_ms.push(k as f64 * 10.0);
-            s.accel_g.push(measured.to_array());
-            s.gyro_dps
-                .push((rate * (DVec3::ONE + scale) + bias_dps).to_array());
+            s.push(
+                k as i64 * 10,
+                k as f64 * 10.0,
+                measured.to_array(),
+                (rate * (DVec3::ONE + scale) + bias_dps).to_array(),
+            );
         }
         s
     }
@@ -372,10 +373,12 @@ mod tests {
             let centripetal_g = w.cross(w.cross(lever_m)) / 9.806_65;
             let up = q.inverse() * DVec3::Z;
             let measured = accel.distort(up);
-            s.timestamp_ms.push(k as i64 * 10);
-            s.aligned_ms.push(k as f64 * 10.0);
-            s.accel_g.push((measured + centripetal_g).to_array());
-            s.gyro_dps.push(rate_dps.to_array());
+            s.push(
+                k as i64 * 10,
+                k as f64 * 10.0,
+                (measured + centripetal_g).to_array(),
+                rate_dps.to_array(),
+            );
         }
         s
     }
