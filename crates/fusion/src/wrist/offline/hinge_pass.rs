@@ -1,7 +1,7 @@
 //! A one-axis joint on a whole trial: the hinge fit on the forward pass's
 //! pairs, its axes made ready, and each pass's angle about the axis blended.
 
-use super::blend;
+use super::blend::blend;
 use crate::angles::wrap_180;
 use crate::output::{AngleSample, AngleSeries, Caveats, Quality, WristSample};
 use crate::wrist::combine::ForearmAt;

@@ -19,11 +19,15 @@
 //!
 //! | file | owns |
 //! | --- | --- |
+//! | `lean.rs` | the common case, a two-axis joint whose nominal mounting fits, with no pairs kept |
+//! | `blend.rs` | the two passes blended by confidence |
 //! | `passes.rs` | each sensor's estimator over the trial, both ways, and the pairs |
 //! | `hinge_pass.rs` | a one-axis joint: its fit, axes and each pass's angle about them |
 //! | `search.rs` | the joint's axes refined from a start or searched from every direction; a pass's primed heading |
 
+mod blend;
 mod hinge_pass;
+mod lean;
 mod passes;
 mod search;
 
@@ -35,15 +39,16 @@ use super::sensor::SensorEstimate;
 use super::stream::WristStream;
 use super::watch::NOMINAL_WITHIN_DEG;
 use super::WristParams;
-use crate::angles::wrap_180;
 use crate::input::{SensorSeries, TwoSensorInput};
-use crate::output::{AngleSample, AngleSeries, Caveats, Quality, WristSample};
+use crate::output::{AngleSeries, Caveats, WristSample};
 use crate::vqf::VqfParams;
 use alloc::vec::Vec;
+use blend::blend;
 use glam::DVec3;
-use hinge_pass::{fit_hinge, hinge_series, HingeModel, HingeThinning};
+use hinge_pass::{fit_hinge, hinge_series, HingeModel};
+use lean::{lean, lean_plan};
 use passes::{end_biases, Passes};
-use search::{primed_heading, refine_axes, search_axes, AxisThinning};
+use search::{primed_heading, refine_axes, search_axes};
 
 const DEG: f64 = core::f64::consts::PI / 180.0;
 
@@ -209,143 +214,6 @@ fn nominal_fits(nominal: &AxisEstimate) -> bool {
     }
 }
 
-/// What the common case settles from one forward pass, streamed: a
-/// two-axis joint (or no search) whose nominal fit holds.
-struct LeanPlan {
-    fit: Option<AxisEstimate>,
-    mounting: Mounting,
-    caveats: Caveats,
-}
-
-/// The forward pass's pairs, thinned as the hinge and axis fits take
-/// them; `None` where the trial needs the pairs whole (a hinge to model,
-/// or a mounting to search for).
-fn lean_plan(passes: &Passes, params: &WristParams, search: AxisSearch) -> Option<LeanPlan> {
-    let mut hinge_samples = HingeThinning::new(passes.pair_count());
-    let mut axis_samples =
-        (search == AxisSearch::Nominal).then(|| AxisThinning::new(params, Mounting::NOMINAL));
-    passes.forward(&mut |pair| {
-        hinge_samples.push(pair);
-        if let Some(axis) = axis_samples.as_mut() {
-            axis.push(pair);
-        }
-    });
-    let hinge = hinge_samples.fit();
-    let fit = match axis_samples {
-        None => None,
-        Some(_) if hinge.is_hinge() => return None,
-        Some(samples) => {
-            let nominal = samples.estimate();
-            if !nominal_fits(&nominal) {
-                return None;
-            }
-            Some(nominal)
-        }
-    };
-    let mounting = fit
-        .filter(|f| f.identified)
-        .map_or(Mounting::NOMINAL, |f| f.mounting);
-    let caveats = Caveats {
-        deviation_not_measured: hinge.is_hinge(),
-        zero_unknown: !mounting.zero_known(),
-        ..Caveats::default()
-    };
-    Some(LeanPlan {
-        fit,
-        mounting,
-        caveats,
-    })
-}
-
-/// The lean plan run: the backward pass combined into the output, then
-/// the forward pass combined and blended into it as it goes, so a trial
-/// holds one series of samples.
-fn lean(passes: &Passes, params: &WristParams, plan: &LeanPlan) -> AngleSeries {
-    let mut series = AngleSeries {
-        samples: Vec::with_capacity(passes.pair_count()),
-        quality: Vec::with_capacity(passes.pair_count()),
-        caveats: plan.caveats,
-    };
-    let mut combiner = Combiner::new(*params, plan.mounting);
-    passes.backward(&mut |(h, f)| {
-        let w = combiner.combine(h, f);
-        series.samples.push(w.angle);
-        series.quality.push(w.quality);
-    });
-    series.samples.reverse();
-    series.quality.reverse();
-    let most = plan.caveats.confidence_cap();
-    let mut combiner = Combiner::new(*params, plan.mounting);
-    let mut k = 0;
-    passes.forward(&mut |(h, f)| {
-        let (Some(angle), Some(quality)) = (series.samples.get_mut(k), series.quality.get_mut(k))
-        else {
-            return;
-        };
-        let backward = Blended::of(&WristSample {
-            angle: *angle,
-            quality: *quality,
-        });
-        let (blended, mut blended_quality) = backward.blend(&combiner.combine(h, f));
-        blended_quality.confidence = blended_quality.confidence.min(most);
-        (*angle, *quality) = (blended, blended_quality);
-        k += 1;
-    });
-    series
-}
-
-/// What the blend takes of a backward pass's sample.
-#[derive(Clone, Copy)]
-struct Blended {
-    flexion_deg: f64,
-    deviation_deg: f64,
-    confidence: f64,
-    rest: bool,
-}
-
-impl Blended {
-    fn of(w: &WristSample) -> Self {
-        Self {
-            flexion_deg: w.angle.flexion_deg,
-            deviation_deg: w.angle.deviation_deg,
-            confidence: w.quality.confidence,
-            rest: w.quality.rest,
-        }
-    }
-
-    /// The forward sample `f` and this backward one blended by confidence.
-    fn blend(&self, f: &WristSample) -> (AngleSample, Quality) {
-        let (wf, wb) = (f.quality.confidence + 1e-6, self.confidence + 1e-6);
-        // The passes unwrap from opposite ends: bring the backward one to the forward one's turn.
-        let flexion_b = f.angle.flexion_deg + wrap_180(self.flexion_deg - f.angle.flexion_deg);
-        let mix = |x: f64, y: f64| (wf * x + wb * y) / (wf + wb);
-        let mut angle = f.angle;
-        angle.flexion_deg = mix(f.angle.flexion_deg, flexion_b);
-        angle.deviation_deg = mix(f.angle.deviation_deg, self.deviation_deg);
-        let quality = Quality {
-            rest: f.quality.rest || self.rest,
-            confidence: f.quality.confidence.max(self.confidence),
-            ..f.quality
-        };
-        (angle, quality)
-    }
-}
-
-/// The two passes blended by confidence.
-fn blend(forward: &[WristSample], backward: &[WristSample]) -> AngleSeries {
-    let mut series = AngleSeries {
-        samples: Vec::with_capacity(forward.len()),
-        quality: Vec::with_capacity(forward.len()),
-        caveats: Caveats::default(),
-    };
-    for (f, b) in forward.iter().zip(backward) {
-        let (angle, quality) = Blended::of(b).blend(f);
-        series.samples.push(angle);
-        series.quality.push(quality);
-    }
-    series
-}
-
 /// What the trial shows of each unit's errors, [hand, forearm]
 /// (`selfcal`), each gyroscope's bias first taken as the
 /// estimator finds it at the trial's end.
@@ -390,30 +258,4 @@ fn merged_order(hand: &SensorSeries, forearm: &SensorSeries) -> Vec<(bool, usize
         }
     }
     order
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::input::Roles;
-    use jointlab_sim::{Scenario, Simulator};
-
-    /// The lean plan gives, to the bit, what the same passes give with
-    /// their pairs held whole.
-    #[test]
-    fn the_lean_plan_equals_the_passes_held_whole() {
-        let setup = (Scenario::by_name("free-wrist").unwrap().build)(2);
-        let out = Simulator::from_setup(setup, 2).run_to_end();
-        let roles = Roles::resolve(&out.recording, None, None).unwrap();
-        let input = TwoSensorInput::from_recording(&out.recording, roles);
-        let params = WristParams::default();
-        let calibrations = unit_evidence(&input, &params).map(|e| e.calibration());
-        let passes = Passes::new(&input, &params, &calibrations);
-        for search in [AxisSearch::None, AxisSearch::Nominal] {
-            let plan = lean_plan(&passes, &params, search).expect("the contract's mounting fits");
-            let (whole, fit) = run_on_pairs(&passes, &params, search);
-            assert_eq!(lean(&passes, &params, &plan), whole, "{search:?}");
-            assert_eq!(plan.fit, fit, "{search:?}");
-        }
-    }
 }
