@@ -192,6 +192,67 @@ pub fn score(output: &[AngleSample], truth: &[TruthSample], min_plateau_s: f64) 
     scores
 }
 
+/// How far apart in time `output` and `truth` fit best: the shift (s)
+/// within `max_shift_s`, in steps of `step_s`, at which the output at `t`
+/// matches the truth at `t + shift` with the smallest offset-free RMSE,
+/// and that RMSE (deg). A negative shift: the output lags the truth. The
+/// truth is interpolated between its samples; output samples whose
+/// shifted time falls outside the truth's span are left out.
+///
+/// A method cannot remove such a shift when it is the rig's (its sensors'
+/// filters, or the clock of the truth against the sensors' clock): it
+/// says how much of an error is timing.
+pub fn best_time_shift(
+    output: &[AngleSample],
+    truth: &[TruthSample],
+    max_shift_s: f64,
+    step_s: f64,
+) -> Option<(f64, f64)> {
+    let steps = (max_shift_s / step_s).round() as i64;
+    (-steps..=steps)
+        .filter_map(|k| {
+            let shift_s = k as f64 * step_s;
+            Some((shift_s, rmse_offset_free_shifted(output, truth, shift_s)?))
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+/// The offset-free RMSE (median offset) of `output` against the truth
+/// read `shift_s` later; `None` when no sample falls within the truth.
+pub fn rmse_offset_free_shifted(
+    output: &[AngleSample],
+    truth: &[TruthSample],
+    shift_s: f64,
+) -> Option<f64> {
+    let (first, last) = (truth.first()?.time_s, truth.last()?.time_s);
+    let mut j = 0;
+    let mut errors = Vec::with_capacity(output.len());
+    for o in output {
+        let t = o.time_s + shift_s;
+        if !(first..=last).contains(&t) {
+            continue;
+        }
+        while j + 1 < truth.len() && truth[j + 1].time_s < t {
+            j += 1;
+        }
+        let (a, b) = (truth[j], truth[(j + 1).min(truth.len() - 1)]);
+        let f = if b.time_s > a.time_s {
+            ((t - a.time_s) / (b.time_s - a.time_s)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        errors.push(o.flexion_deg - (a.flexion_deg + f * (b.flexion_deg - a.flexion_deg)));
+    }
+    if errors.is_empty() {
+        return None;
+    }
+    let mut sorted = errors.clone();
+    sorted.sort_by(f64::total_cmp);
+    let m = sorted[sorted.len() / 2];
+    let n = errors.len() as f64;
+    Some((errors.iter().map(|e| (e - m) * (e - m)).sum::<f64>() / n).sqrt())
+}
+
 /// Runs of a still truth, as (start s, end s, value).
 fn plateaus(truth: &[TruthSample], min_s: f64) -> Vec<(f64, f64, f64)> {
     let mut out = Vec::new();
@@ -212,6 +273,33 @@ fn plateaus(truth: &[TruthSample], min_s: f64) -> Vec<(f64, f64, f64)> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_delayed_output_is_found_at_its_delay() {
+        let truth: Vec<TruthSample> = (0..3000)
+            .map(|k| {
+                let time_s = k as f64 * 0.01;
+                TruthSample {
+                    time_s,
+                    flexion_deg: 60.0 * (time_s * 2.0).sin(),
+                }
+            })
+            .collect();
+        // The output reads the truth 7 ms late, 3 deg off.
+        let output: Vec<AngleSample> = truth
+            .iter()
+            .map(|t| AngleSample {
+                time_s: t.time_s,
+                flexion_deg: 3.0 + 60.0 * ((t.time_s - 0.007) * 2.0).sin(),
+                deviation_deg: 0.0,
+            })
+            .collect();
+        let at_zero = rmse_offset_free_shifted(&output, &truth, 0.0).unwrap();
+        assert!(at_zero > 0.5, "{at_zero}");
+        let (shift_s, rmse) = best_time_shift(&output, &truth, 0.05, 0.001).unwrap();
+        assert!((shift_s + 0.007).abs() < 1e-9, "{shift_s}");
+        assert!(rmse < 0.01, "{rmse}");
+    }
+
     use super::*;
 
     fn series(values: &[(f64, f64)]) -> (Vec<AngleSample>, Vec<TruthSample>) {

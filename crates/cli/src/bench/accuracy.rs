@@ -4,6 +4,7 @@
 //! the folder is present), and prints one table: method by scenario.
 
 use super::peers;
+use super::timing::TimingTable;
 use crate::input::read_recording;
 use anyhow::{Context, Result};
 use flate2::read::MultiGzDecoder;
@@ -72,6 +73,13 @@ struct Trial {
     units: Option<Vec<(SensorId, ImuUnit)>>,
 }
 
+impl Trial {
+    /// A recording of real sensors (the simulated ones know their units).
+    fn is_real(&self) -> bool {
+        self.units.is_none()
+    }
+}
+
 /// The thesis's E_table for the simulated units of `seed`: the mean flexion
 /// the thesis method reads with both sensors flat on a table (as the thesis
 /// did once per sensor set before its trials).
@@ -121,6 +129,7 @@ pub fn run(args: &Args) -> Result<()> {
         .map(|i| wrist::unit_evidence(i, &WristParams::default()))
         .collect();
 
+    let mut timing = TimingTable::default();
     println!("| scenario | method | RMSE | max | offset | RMSE offset-free | plateau mean | plateau max | plateaus | RMSE offset-free, confidence >= 0.8 | RMSE offset-free, confidence < 0.5 | median confidence |");
     println!("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     for (k, (trial, input)) in trials.iter().zip(&inputs).enumerate() {
@@ -158,6 +167,15 @@ pub fn run(args: &Args) -> Result<()> {
             };
             label.push_str(&identifying);
             print_row(&trial.name, &label, &s);
+            if trial.is_real() && method != Method::Thesis {
+                timing.add(
+                    &trial.name,
+                    &label,
+                    &series.samples,
+                    &trial.truth,
+                    sign_free,
+                );
+            }
             println!("{}", by_confidence(&series, &trial.truth, sign_free));
             if args.detail {
                 for p in &s.plateaus {
@@ -205,9 +223,19 @@ pub fn run(args: &Args) -> Result<()> {
                 };
                 print_row(&trial.name, &label, &s);
                 println!("  |  |  |");
+                if trial.is_real() {
+                    timing.add(
+                        &trial.name,
+                        &label,
+                        &peer.samples,
+                        &trial.truth,
+                        peer.sign_free,
+                    );
+                }
             }
         }
     }
+    timing.print();
     session_drift(args.seed, &trials, &evidence)
 }
 

@@ -2,6 +2,7 @@
 
 pub mod accuracy;
 pub mod peers;
+mod timing;
 
 #[derive(clap::Subcommand)]
 pub enum Bench {
