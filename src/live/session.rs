@@ -281,7 +281,13 @@ impl LiveSession {
                 [r.hand, r.forearm]
                     .map(|id| self.unit(id).map(|u| u.calibration).unwrap_or_default())
             });
-        self.stream = new_stream(&self.scale).with_calibrations(calibrations);
+        // A unit with no history learns its gyroscope's scale as it goes.
+        let first = self.active_roles.map_or([true; 2], |r| {
+            [r.hand, r.forearm].map(|id| self.unit(id).is_none_or(|u| u.trials == 0))
+        });
+        self.stream = new_stream(&self.scale)
+            .with_calibrations(calibrations)
+            .learning_first_trials(first, wrist::gyro_clip_dps(&self.scale));
         self.latest = None;
         self.latest_quality = None;
         self.peaks = PeakHold::default();

@@ -5,7 +5,7 @@
 //! sample's quality flags.
 
 use super::declip::{Declipper, Timed};
-use super::selfcal::SelfCalibration;
+use super::selfcal::{Learner, SelfCalibration};
 use super::WristParams;
 use crate::input::{SensorSeries, StreamSample};
 use crate::output::Quality;
@@ -84,6 +84,9 @@ pub struct SensorTracker {
     /// The unit's own errors, corrected in every sample (after the
     /// clipped peaks are rebuilt, which works on the raw full scale).
     calibration: SelfCalibration,
+    /// The gyroscope's scale learnt from the trial as it goes (the
+    /// streaming form).
+    learner: Option<alloc::boxed::Box<Learner>>,
 }
 
 impl SensorTracker {
@@ -103,7 +106,15 @@ impl SensorTracker {
             latest: None,
             initial_bias_rad_s: None,
             calibration: SelfCalibration::default(),
+            learner: None,
         }
+    }
+
+    /// Learns the unit's gyroscope scale from the samples as they come
+    /// ([`Learner`]; `clip_dps`: the gyroscope's full scale).
+    pub fn learning(mut self, clip_dps: f64) -> Self {
+        self.learner = Some(alloc::boxed::Box::new(Learner::new(clip_dps)));
+        self
     }
 
     /// Corrects every sample by `calibration` (the unit's self-calibration).
@@ -234,6 +245,12 @@ impl SensorTracker {
             .last_trouble_ms
             .map_or(f64::INFINITY, |ms| (s.own_ms - ms) / 1000.0);
         let vqf = self.vqf.as_mut().expect("started");
+        if let Some(learner) = self.learner.as_mut() {
+            let bias_dps = vqf.bias_estimate().0 / DEG;
+            if let Some(scale) = learner.push(s.own_ms / 1000.0, s.accel_g, s.gyro_dps, bias_dps) {
+                self.calibration.gyro_scale = scale;
+            }
+        }
         let gyr = DVec3::from_array(self.calibration.gyro_dps(s.gyro_dps)) * DEG;
         let acc_g = DVec3::from_array(self.calibration.accel_g(s.accel_g));
         let disturbed = (acc_g.length() - 1.0).abs() > p.disturbance_g;

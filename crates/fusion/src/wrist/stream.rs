@@ -84,6 +84,22 @@ impl WristStream {
         self
     }
 
+    /// Learns the gyroscope scale of each unit on its first trial
+    /// ([hand, forearm]: `true` where the unit has no history) from the
+    /// trial as it goes ([`super::selfcal::Learner`]). A unit with a
+    /// history keeps the calibration it gives: a fit from this trial's
+    /// first blocks would only move it (on the simulated units' steppers
+    /// trials, merging the two read up to 15 % worse).
+    pub fn learning_first_trials(mut self, first: [bool; 2], clip_dps: f64) -> Self {
+        if first[0] {
+            self.hand = self.hand.learning(clip_dps);
+        }
+        if first[1] {
+            self.forearm = self.forearm.learning(clip_dps);
+        }
+        self
+    }
+
     /// A hand sample; `time_s` is its output time.
     pub fn push_hand(
         &mut self,

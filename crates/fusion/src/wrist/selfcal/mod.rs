@@ -15,12 +15,14 @@
 //! | [`gyro_fit`] | the gyroscope's scale (and mean bias), from the turns between gentle blocks |
 //! | this file | [`UnitEvidence`], what a trial shows (from the gentle blocks that turn slowly: a person's fast swings carry the limb's own acceleration), pooled across a unit's trials; [`SelfCalibration`], the corrections it supports |
 //!
-//! Only the offline form fits from the trial itself
-//! ([`super::unit_evidence`]): a causal fit needs 15 to 30 s of a trial's
-//! poses before it corrects more than it tilts, and on trials of a few
-//! minutes that start decides its error. The streaming form starts from
-//! the unit's history instead, the evidence of its earlier trials
-//! ([`super::WristStream::with_calibrations`]).
+//! Only the offline form fits all of it from the trial itself
+//! ([`super::unit_evidence`]): a causal fit of the accelerometer needs 15
+//! to 30 s of a trial's poses before it corrects more than it tilts, and
+//! on trials of a few minutes that start decides its error. The streaming
+//! form starts from the unit's history instead, the evidence of its
+//! earlier trials ([`super::WristStream::with_calibrations`]); on a unit's
+//! first trial it learns the gyroscope's scale as the trial goes
+//! ([`Learner`]).
 
 pub mod accel_fit;
 pub mod blocks;
@@ -165,6 +167,55 @@ impl UnitEvidence {
             accel: AccelFit::of_poses(&self.poses.poses()),
             gyro_scale: DVec3::select(seen, scale, DVec3::ZERO),
         }
+    }
+}
+
+/// A unit's evidence learnt from its first trial as it streams in: the
+/// gyroscope's scale error is applied once the evidence shows it well
+/// enough ([`UnitEvidence::calibration`]), refitted every
+/// [`Learner::REFIT_BLOCKS`] blocks from all the trial's blocks so far.
+/// Only the scale: a causal fit of the accelerometer tilts more than it
+/// corrects in a trial's first 15 to 30 s (see the module's note).
+#[derive(Clone, Debug)]
+pub struct Learner {
+    blocker: Blocker,
+    blocks: Vec<Block>,
+    next_refit: usize,
+}
+
+impl Learner {
+    /// Blocks between refits (10 s).
+    pub const REFIT_BLOCKS: usize = 40;
+
+    /// `clip_dps`: the gyroscope's full scale.
+    pub fn new(clip_dps: f64) -> Self {
+        Self {
+            blocker: Blocker::new(clip_dps),
+            blocks: Vec::new(),
+            next_refit: Self::REFIT_BLOCKS,
+        }
+    }
+
+    /// One raw sample (own clock, s; g; deg/s), the estimator's bias now
+    /// (deg/s); the gyroscope's scale error when a refit is due.
+    pub fn push(
+        &mut self,
+        time_s: f64,
+        accel_g: [f64; 3],
+        gyro_dps: [f64; 3],
+        bias_dps: DVec3,
+    ) -> Option<DVec3> {
+        let block = self.blocker.push(time_s, accel_g, gyro_dps)?;
+        self.blocks.push(block);
+        if self.blocks.len() < self.next_refit {
+            return None;
+        }
+        self.next_refit += Self::REFIT_BLOCKS;
+        // The bias the estimator has learnt since: the next blocks are
+        // integrated with it (a new segment).
+        self.blocker.set_bias_dps(bias_dps);
+        let evidence = UnitEvidence::of_blocks(&self.blocks).evidence;
+        Some(evidence.calibration().gyro_scale)
     }
 }
 
@@ -412,6 +463,35 @@ mod tests {
             (fit.gyro_scale - scale).abs().max_element() < 0.002,
             "{:?}",
             fit.gyro_scale
+        );
+    }
+
+    /// The learner finds the scale as the samples come, once it has seen
+    /// enough of them, and not before.
+    #[test]
+    fn the_learner_finds_a_known_gyroscope_scale_as_the_trial_goes() {
+        let scale = DVec3::new(0.02, -0.015, 0.01);
+        let bias = DVec3::new(2.0, -3.0, 5.0);
+        let s = series(scale, bias, AccelFit::default(), 120.0);
+        let mut learner = Learner::new(250.0);
+        let mut fits = Vec::new();
+        for k in 0..s.len() {
+            let time_s = s.timestamp_ms[k] as f64 / 1000.0;
+            // As an estimator knows the bias: half a degree per second off.
+            let guess = bias + DVec3::new(0.5, -0.5, 0.3);
+            if let Some(fit) = learner.push(time_s, s.accel_g(k), s.gyro_dps(k), guess) {
+                fits.push((time_s, fit));
+            }
+        }
+        // One refit every 10 s of blocks.
+        assert!((10..=12).contains(&fits.len()), "{}", fits.len());
+        let (_, last) = fits.last().unwrap();
+        assert!((*last - scale).abs().max_element() < 0.002, "{last:?}");
+        // The first refit has seen 10 s: the turns about one axis alone.
+        let (_, first) = fits[0];
+        assert!(
+            first.x == 0.0 || first.y == 0.0 || first.z == 0.0,
+            "{first:?}"
         );
     }
 }
