@@ -287,7 +287,7 @@ impl LiveSession {
         });
         self.stream = new_stream(&self.scale)
             .with_calibrations(calibrations)
-            .learning_first_trials(first, wrist::gyro_clip_dps(&self.scale));
+            .learning_first_trials(first);
         self.latest = None;
         self.latest_quality = None;
         self.peaks = PeakHold::default();

@@ -105,7 +105,8 @@ fn standard_deviation(values: impl Iterator<Item = f64> + Clone) -> f64 {
     (values.map(|v| (v - mean) * (v - mean)).sum::<f64>() / n).sqrt()
 }
 
-fn negated(output: &[AngleSample]) -> Vec<AngleSample> {
+/// `output` with flexion's sign turned.
+pub fn negated(output: &[AngleSample]) -> Vec<AngleSample> {
     output
         .iter()
         .map(|a| AngleSample {
@@ -164,12 +165,7 @@ pub fn score(output: &[AngleSample], truth: &[TruthSample], min_plateau_s: f64) 
     let n = errors.len() as f64;
     scores.rmse_deg = (errors.iter().map(|e| e * e).sum::<f64>() / n).sqrt();
     scores.max_error_deg = errors.iter().map(|e| e.abs()).fold(0.0, f64::max);
-    let mut sorted = errors.clone();
-    sorted.sort_by(f64::total_cmp);
-    scores.median_offset_deg = sorted[sorted.len() / 2];
-    let m = scores.median_offset_deg;
-    scores.rmse_offset_free_deg =
-        (errors.iter().map(|e| (e - m) * (e - m)).sum::<f64>() / n).sqrt();
+    (scores.median_offset_deg, scores.rmse_offset_free_deg) = offset_free(&errors);
     if min_plateau_s > 0.0 {
         scores.plateaus = plateaus(truth, min_plateau_s)
             .into_iter()
@@ -243,14 +239,19 @@ pub fn rmse_offset_free_shifted(
         };
         errors.push(o.flexion_deg - (a.flexion_deg + f * (b.flexion_deg - a.flexion_deg)));
     }
-    if errors.is_empty() {
-        return None;
-    }
-    let mut sorted = errors.clone();
+    (!errors.is_empty()).then(|| offset_free(&errors).1)
+}
+
+/// The median of `errors` (not empty) and their RMSE about it, deg.
+fn offset_free(errors: &[f64]) -> (f64, f64) {
+    let mut sorted = errors.to_vec();
     sorted.sort_by(f64::total_cmp);
     let m = sorted[sorted.len() / 2];
     let n = errors.len() as f64;
-    Some((errors.iter().map(|e| (e - m) * (e - m)).sum::<f64>() / n).sqrt())
+    (
+        m,
+        (errors.iter().map(|e| (e - m) * (e - m)).sum::<f64>() / n).sqrt(),
+    )
 }
 
 /// Runs of a still truth, as (start s, end s, value).

@@ -5,7 +5,9 @@
 //! it says how much of a real row's error is timing.
 
 use jointlab_fusion::AngleSample;
-use jointlab_score::{best_time_shift, either_sign, TruthSample};
+use jointlab_score::{
+    best_time_shift, either_sign, negated, rmse_offset_free_shifted, TruthSample,
+};
 
 /// The shifts tried: up to this far either way, s ...
 const MAX_SHIFT_S: f64 = 0.05;
@@ -29,20 +31,14 @@ impl TimingTable {
         truth: &[TruthSample],
         sign_free: bool,
     ) {
-        let negated: Vec<AngleSample>;
+        let turned: Vec<AngleSample>;
         let output = if sign_free && either_sign(output, truth, 0.0).1 < 0.0 {
-            negated = output
-                .iter()
-                .map(|a| AngleSample {
-                    flexion_deg: -a.flexion_deg,
-                    ..*a
-                })
-                .collect();
-            &negated
+            turned = negated(output);
+            &turned
         } else {
             output
         };
-        let at_zero = jointlab_score::rmse_offset_free_shifted(output, truth, 0.0);
+        let at_zero = rmse_offset_free_shifted(output, truth, 0.0);
         let row = match (at_zero, best_time_shift(output, truth, MAX_SHIFT_S, STEP_S)) {
             (Some(at_zero), Some((shift_s, rmse))) => format!(
                 "| {trial} | {method} | {at_zero:.2} | {:+.0} | {rmse:.2} |",

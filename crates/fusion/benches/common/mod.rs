@@ -21,9 +21,8 @@ pub fn offline(input: &TwoSensorInput) -> AngleSeries {
 /// forearm alternating as they arrive, as on both units' first trial (each
 /// gyroscope's scale learnt as it goes); returns the outputs' count.
 pub fn streaming(input: &TwoSensorInput, times_s: &[f64]) -> usize {
-    let clip_dps = wrist::gyro_clip_dps(&input.scale);
-    let mut stream = WristStream::new(WristParams::default(), clip_dps)
-        .learning_first_trials([true; 2], clip_dps);
+    let mut stream = WristStream::new(WristParams::default(), wrist::gyro_clip_dps(&input.scale))
+        .learning_first_trials([true; 2]);
     let mut outputs = 0;
     let mut count = |_| outputs += 1;
     for (k, &time_s) in times_s.iter().enumerate() {

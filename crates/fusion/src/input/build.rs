@@ -1,6 +1,5 @@
 //! A recording's series built row by row, as the file is read.
 
-use super::series::{Clock, Values};
 use super::{Roles, SensorSeries, TwoSensorInput};
 use alloc::vec::Vec;
 use jointlab_protocol::clock::ClockFitter;
@@ -67,11 +66,7 @@ impl InputBuilder {
             series.imu_error_ms.push(tracked.time_ms);
             return;
         }
-        series.timestamp_ms.push(tracked.time_ms);
-        if let Values::Counts { counts, .. } = &mut series.values {
-            let ([ax, ay, az], [gx, gy, gz]) = (row.packet.accel, row.packet.gyro);
-            counts.push([ax, ay, az, gx, gy, gz]);
-        }
+        series.push_counts(tracked.time_ms, row.packet.accel, row.packet.gyro);
     }
 
     /// The distinct sensor ids so far, in ascending order.
@@ -100,10 +95,7 @@ impl InputBuilder {
         let all_host = self.all_host;
         let mut take = |id: SensorId| {
             let Some(index) = self.sensors.iter().position(|s| s.series.id == Some(id)) else {
-                return SensorSeries {
-                    id: Some(id),
-                    ..SensorSeries::of_counts(id)
-                };
+                return SensorSeries::of_counts(id);
             };
             let SensorBuild {
                 clock, mut series, ..
@@ -114,15 +106,7 @@ impl InputBuilder {
                     ClockFit::first_sample(series.timestamp_ms.first().copied().unwrap_or(0) as f64)
                 }
             };
-            series.clock = Clock::Fit(fit);
-            if let Values::Counts {
-                scale: of, counts, ..
-            } = &mut series.values
-            {
-                *of = scale;
-                counts.shrink_to_fit();
-            }
-            series.timestamp_ms.shrink_to_fit();
+            series.finish_counts(scale, fit);
             series
         };
         TwoSensorInput {

@@ -15,8 +15,8 @@ pub struct SensorSeries {
     pub id: Option<SensorId>,
     /// The sensor's own counter, unwrapped, ms.
     pub timestamp_ms: Vec<i64>,
-    pub(super) clock: Clock,
-    pub(super) values: Values,
+    clock: Clock,
+    values: Values,
     /// The own times (unwrapped, ms) of the packets the sensor's firmware
     /// flagged as an IMU error ([`jointlab_protocol::Status::IMU_ERROR`]):
     /// left out of the series, since their values repeat the last good read.
@@ -25,7 +25,7 @@ pub struct SensorSeries {
 
 /// How a series' own times map onto the common time base.
 #[derive(Clone, Debug, PartialEq)]
-pub(super) enum Clock {
+enum Clock {
     /// The clock fit of the recording.
     Fit(ClockFit),
     /// Each sample's time given.
@@ -40,7 +40,7 @@ impl Default for Clock {
 
 /// A series' samples.
 #[derive(Clone, Debug, PartialEq)]
-pub(super) enum Values {
+enum Values {
     /// As the sensor sent them: accelerometer then gyroscope counts,
     /// converted by the scale and then corrected by the calibration.
     Counts {
@@ -91,6 +91,30 @@ impl SensorSeries {
             },
             imu_error_ms: Vec::new(),
         }
+    }
+
+    /// Appends a sample as the sensor sent it: own time (ms, unwrapped),
+    /// accelerometer and gyroscope counts. Only a series of counts takes them.
+    pub(super) fn push_counts(&mut self, own_ms: i64, accel: [i16; 3], gyro: [i16; 3]) {
+        let Values::Counts { counts, .. } = &mut self.values else {
+            panic!("a series in units takes no counts");
+        };
+        let ([ax, ay, az], [gx, gy, gz]) = (accel, gyro);
+        self.timestamp_ms.push(own_ms);
+        counts.push([ax, ay, az, gx, gy, gz]);
+    }
+
+    /// Ends a series of counts: read in `scale`, timed by `clock`.
+    pub(super) fn finish_counts(&mut self, scale: Scale, clock: ClockFit) {
+        self.clock = Clock::Fit(clock);
+        if let Values::Counts {
+            scale: of, counts, ..
+        } = &mut self.values
+        {
+            *of = scale;
+            counts.shrink_to_fit();
+        }
+        self.timestamp_ms.shrink_to_fit();
     }
 
     /// Appends a sample in units: own time (ms), time on the common base

@@ -48,6 +48,11 @@ impl Declipper {
         }
     }
 
+    /// The gyroscope's full scale, deg/s.
+    pub fn clip_dps(&self) -> f64 {
+        self.clip_dps
+    }
+
     fn clipped(&self, value: f64) -> bool {
         value.abs() >= self.clip_dps
     }

@@ -111,8 +111,9 @@ impl SensorTracker {
     }
 
     /// Learns the unit's gyroscope scale from the samples as they come
-    /// ([`Learner`]; `clip_dps`: the gyroscope's full scale).
-    pub fn learning(mut self, clip_dps: f64) -> Self {
+    /// ([`Learner`]).
+    pub fn learning(mut self) -> Self {
+        let clip_dps = self.declipper.clip_dps();
         self.learner = Some(alloc::boxed::Box::new(Learner::new(clip_dps)));
         self
     }

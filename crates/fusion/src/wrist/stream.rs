@@ -90,12 +90,12 @@ impl WristStream {
     /// history keeps the calibration it gives: a fit from this trial's
     /// first blocks would only move it (on the simulated units' steppers
     /// trials, merging the two read up to 15 % worse).
-    pub fn learning_first_trials(mut self, first: [bool; 2], clip_dps: f64) -> Self {
+    pub fn learning_first_trials(mut self, first: [bool; 2]) -> Self {
         if first[0] {
-            self.hand = self.hand.learning(clip_dps);
+            self.hand = self.hand.learning();
         }
         if first[1] {
-            self.forearm = self.forearm.learning(clip_dps);
+            self.forearm = self.forearm.learning();
         }
         self
     }

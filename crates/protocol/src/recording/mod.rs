@@ -153,7 +153,7 @@ mod tests {
             "{EXAMPLE}12,7,1,2\nnot a row\n{}",
             EXAMPLE.lines().last().unwrap()
         );
-        let whole = read(text.as_bytes()).unwrap();
+        let whole = Recording::parse(text.as_bytes()).unwrap();
         let mut rows = Vec::new();
         let head = read_rows(text.as_bytes(), &mut |row| rows.push(row)).unwrap();
         assert!(!whole.rows.is_empty() && whole.malformed.total() == 2);

@@ -131,17 +131,10 @@ impl ChunkedReader {
 
 /// Reads a recording from any buffered reader (a file, standard input).
 #[cfg(feature = "std")]
-pub fn read(mut input: impl std::io::BufRead) -> Result<Recording, ReadError> {
-    let mut builder = RecordingBuilder::default();
-    let mut line = Vec::with_capacity(128);
-    while let Some(cut) = read_bounded_line(&mut input, &mut line, MAX_FILE_LINE_BYTES)? {
-        if cut {
-            builder.cut_line(&line)?;
-        } else {
-            builder.line(&line)?;
-        }
-    }
-    Ok(builder.finish())
+pub fn read(input: impl std::io::BufRead) -> Result<Recording, ReadError> {
+    let mut rows = Vec::new();
+    let recording = read_rows(input, &mut |row| rows.push(row))?;
+    Ok(Recording { rows, ..recording })
 }
 
 /// Reads a recording from any buffered reader as [`read`] does, but hands

@@ -80,10 +80,9 @@ pub(crate) fn run_streaming(
         return AngleSeries::default();
     }
     let calibrations = [&history[0], &history[1]].map(|h| h.calibration());
-    let clip_dps = super::gyro_clip_dps(&input.scale);
-    let mut stream = WristStream::new(*params, clip_dps)
+    let mut stream = WristStream::new(*params, super::gyro_clip_dps(&input.scale))
         .with_calibrations(calibrations)
-        .learning_first_trials(history.each_ref().map(|h| h.trials == 0), clip_dps);
+        .learning_first_trials(history.each_ref().map(|h| h.trials == 0));
     let times: Vec<f64> = input.hand_time_s().collect();
     let mut out = Vec::with_capacity(hand.len());
     for (is_hand, k) in merged_order(hand, forearm) {

@@ -34,7 +34,8 @@ pub(super) struct Passes<'a> {
 }
 
 impl<'a> Passes<'a> {
-    /// Learns the end biases and runs the backward pass once for the start biases.
+    /// Learns the end biases, and the start biases from each sensor's
+    /// estimator run backwards alone (a bias needs no pairs).
     pub(super) fn new(
         input: &'a TwoSensorInput,
         params: &WristParams,
@@ -47,32 +48,43 @@ impl<'a> Passes<'a> {
             end_biases: end_biases(input, params, calibrations),
             start_biases: [DVec3::ZERO; 2],
         };
-        // The biases need no pairs: each estimator runs on its own.
-        let initial = passes.end_biases.map(|b| -b);
-        let clip_dps = crate::wrist::gyro_clip_dps(&input.scale);
-        passes.start_biases = [(&input.hand, 0), (&input.forearm, 1)].map(|(series, k)| {
-            let mut tracker = SensorTracker::new(passes.params, clip_dps)
-                .with_calibration(passes.calibrations[k])
-                .with_initial_bias(initial[k]);
-            for j in (0..series.len()).rev() {
-                tracker.push(take(series, j, Direction::Backward), 0.0, &mut |_| {});
-            }
-            tracker.flush(&mut |_| {});
-            -tracker.bias_rad_s()
+        passes.start_biases = [0, 1].map(|k| {
+            let mut feed = passes.feed(k, Direction::Backward);
+            while feed.next().is_some() {}
+            -feed.tracker.bias_rad_s()
         });
         passes
     }
 
-    /// The backward pass, each pair to `pair` in reverse time order; the
-    /// [hand, forearm] biases at the trial's start (pass time direction, rad/s).
-    pub(super) fn backward(&self, pair: &mut impl FnMut(&Pair)) -> [DVec3; 2] {
-        let initial = self.end_biases.map(|b| -b);
-        sensor_pass(self, Direction::Backward, initial, pair)
+    /// The backward pass, each pair to `pair` in reverse time order.
+    pub(super) fn backward(&self, pair: &mut impl FnMut(&Pair)) {
+        sensor_pass(self, Direction::Backward, pair);
     }
 
     /// The forward pass, each pair to `pair` in time order.
     pub(super) fn forward(&self, pair: &mut impl FnMut(&Pair)) {
-        sensor_pass(self, Direction::Forward, self.start_biases, pair);
+        sensor_pass(self, Direction::Forward, pair);
+    }
+
+    /// Sensor `k`'s (0 hand, 1 forearm) estimates in `direction`, from
+    /// the bias the pass in that direction starts with.
+    fn feed(&self, k: usize, direction: Direction) -> EstimateFeed<'a> {
+        let bias = match direction {
+            // Backwards, time runs from the end: the bias is negated.
+            Direction::Backward => -self.end_biases[k],
+            Direction::Forward => self.start_biases[k],
+        };
+        let clip_dps = crate::wrist::gyro_clip_dps(&self.input.scale);
+        EstimateFeed {
+            series: [&self.input.hand, &self.input.forearm][k],
+            tracker: SensorTracker::new(self.params, clip_dps)
+                .with_calibration(self.calibrations[k])
+                .with_initial_bias(bias),
+            direction,
+            pushed: 0,
+            made: VecDeque::new(),
+            flushed: false,
+        }
     }
 
     /// Both passes' pairs, each in its own time order: [forward, backward].
@@ -165,54 +177,35 @@ impl Pairer<'_> {
 }
 
 /// Each sensor's estimator over its series in the given direction, from
-/// the given [hand, forearm] biases, every pair to `pair`; the biases at
-/// the pass's end (pass time direction, rad/s). Backwards, time runs from
-/// the end: times negated, rates negated, the same filter.
-fn sensor_pass(
-    passes: &Passes,
-    direction: Direction,
-    initial_biases: [DVec3; 2],
-    pair: &mut impl FnMut(&Pair),
-) -> [DVec3; 2] {
-    let input = passes.input;
-    let clip_dps = crate::wrist::gyro_clip_dps(&input.scale);
-    let tracker = |calibration: SelfCalibration, initial: DVec3| {
-        SensorTracker::new(passes.params, clip_dps)
-            .with_calibration(calibration)
-            .with_initial_bias(initial)
+/// the pass's biases, every pair to `pair`. Backwards, time runs from the
+/// end: times negated, rates negated, the same filter.
+fn sensor_pass(passes: &Passes, direction: Direction, pair: &mut impl FnMut(&Pair)) {
+    let mut forearm = passes.feed(1, direction);
+    let Some(first) = forearm.next() else {
+        return;
     };
-    let mut forearm = EstimateFeed {
-        series: &input.forearm,
-        tracker: tracker(passes.calibrations[1], initial_biases[1]),
-        direction,
-        pushed: 0,
-        made: VecDeque::new(),
-        flushed: false,
+    let mut pairer = Pairer {
+        forearm,
+        before: None,
+        after: Some(first),
     };
-    let mut hand_tracker = tracker(passes.calibrations[0], initial_biases[0]);
-    if let Some(first) = forearm.next() {
-        let mut pairer = Pairer {
-            forearm,
-            before: None,
-            after: Some(first),
-        };
-        let first_ms = input.hand.timestamp_ms.first().copied().unwrap_or(0);
-        let hand = &input.hand;
-        let mut emit = |e: SensorEstimate| pair(&pairer.pair(e));
-        let mut feed = |k: usize| {
-            let time_s = (hand.timestamp_ms[k] - first_ms) as f64 / 1000.0;
-            hand_tracker.push(take(hand, k, direction), time_s, &mut emit);
-        };
-        match direction {
-            Direction::Forward => (0..hand.len()).for_each(&mut feed),
-            Direction::Backward => (0..hand.len()).rev().for_each(&mut feed),
-        }
-        hand_tracker.flush(&mut emit);
-        // The forearm's estimator runs to its end, as its bias is asked for.
-        while pairer.forearm.next().is_some() {}
-        forearm = pairer.forearm;
+    // The hand's estimator, fed in the pass's order with each sample's output time.
+    let EstimateFeed {
+        series: hand,
+        mut tracker,
+        ..
+    } = passes.feed(0, direction);
+    let first_ms = hand.timestamp_ms.first().copied().unwrap_or(0);
+    let mut emit = |e: SensorEstimate| pair(&pairer.pair(e));
+    let mut push = |k: usize| {
+        let time_s = (hand.timestamp_ms[k] - first_ms) as f64 / 1000.0;
+        tracker.push(take(hand, k, direction), time_s, &mut emit);
+    };
+    match direction {
+        Direction::Forward => (0..hand.len()).for_each(&mut push),
+        Direction::Backward => (0..hand.len()).rev().for_each(&mut push),
     }
-    [hand_tracker.bias_rad_s(), forearm.tracker.bias_rad_s()]
+    tracker.flush(&mut emit);
 }
 
 /// The first pass needs only the biases at the trial's end: it runs over

@@ -480,15 +480,15 @@ mod tests {
             // As an estimator knows the bias: half a degree per second off.
             let guess = bias + DVec3::new(0.5, -0.5, 0.3);
             if let Some(fit) = learner.push(time_s, s.accel_g(k), s.gyro_dps(k), guess) {
-                fits.push((time_s, fit));
+                fits.push(fit);
             }
         }
         // One refit every 10 s of blocks.
         assert!((10..=12).contains(&fits.len()), "{}", fits.len());
-        let (_, last) = fits.last().unwrap();
+        let last = fits.last().unwrap();
         assert!((*last - scale).abs().max_element() < 0.002, "{last:?}");
         // The first refit has seen 10 s: the turns about one axis alone.
-        let (_, first) = fits[0];
+        let first = fits[0];
         assert!(
             first.x == 0.0 || first.y == 0.0 || first.z == 0.0,
             "{first:?}"
