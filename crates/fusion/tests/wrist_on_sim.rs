@@ -486,19 +486,36 @@ fn a_vertical_hinge_is_flagged_and_a_fast_pendulum_is_a_hinge() {
     assert!(rmse <= 3.0, "{rmse:.2}");
 }
 
-/// Both axes turning but the sensors strapped on anyhow: the live form,
-/// which keeps the two-axis model, says the mounting is not identified and
-/// holds its confidence under 0.5.
+/// Both axes turning but the sensors strapped on anyhow: the live form
+/// finds that the contract's mounting does not fit, searches from every
+/// direction, and gives no angle until two searches agree; then it reads
+/// within the first-trial target (twice the offline error or 1 deg), sign
+/// and offset aside, and says the sign is not known.
 #[test]
-fn the_live_form_says_when_the_contracts_mounting_does_not_fit() {
-    let out = simulate("free-wrist-unknown-mounting", |_| {});
-    let roles = Roles::resolve(&out.recording, None, None).unwrap();
-    let input = TwoSensorInput::from_recording(&out.recording, roles);
-    let live = Method::BestStreaming.run(&input, &RunOptions::default());
-    assert!(live.caveats.mounting_not_identified, "{:?}", live.caveats);
-    let mut confidence: Vec<f64> = live.quality.iter().map(|q| q.confidence).collect();
-    confidence.sort_by(f64::total_cmp);
-    assert!(confidence[confidence.len() / 2] < 0.5);
+fn the_live_form_finds_a_mounting_strapped_on_any_way() {
+    for seed in 1..=3 {
+        let out = simulate_units("free-wrist-unknown-mounting", seed, |_| {});
+        let roles = Roles::resolve(&out.recording, None, None).unwrap();
+        let input = TwoSensorInput::from_recording(&out.recording, roles);
+        let truth = truth_of(&out);
+        let live = Method::BestStreaming.run(&input, &RunOptions::default());
+        assert!(
+            live.caveats.sign_unknown && !live.caveats.mounting_not_identified,
+            "seed {seed}: {:?}",
+            live.caveats
+        );
+        assert!(live.quality.iter().all(|q| q.confidence <= 0.7));
+        let known = live.quality.iter().position(|q| !q.identifying).unwrap();
+        assert!(live.quality[known..].iter().all(|q| !q.identifying));
+        let shown = live.samples[known..].to_vec();
+        let rmse = score_either_sign(&shown, &truth, 0.0).rmse_offset_free_deg;
+        let best = Method::Best.run(&input, &RunOptions::default());
+        let offline = score_either_sign(&best.samples, &truth, 0.0).rmse_offset_free_deg;
+        assert!(
+            rmse <= (2.0 * offline).max(1.0),
+            "seed {seed}: live {rmse:.2}, offline {offline:.2}"
+        );
+    }
 }
 
 /// A rig that turns the joint so that the motion shows some of the axes'
@@ -538,7 +555,16 @@ fn the_live_form_gives_no_angle_until_it_knows_the_joint() {
         assert!(first.identifying, "{name}");
         let known = live.quality.iter().position(|q| !q.identifying).unwrap();
         let known_s = live.samples[known].time_s;
-        assert!(known_s < 30.0, "{name}: identifying until {known_s:.1} s");
+        // A mounting not known at all takes two searches that agree.
+        let limit_s = if name == "free-wrist-unknown-mounting" {
+            60.0
+        } else {
+            30.0
+        };
+        assert!(
+            known_s < limit_s,
+            "{name}: identifying until {known_s:.1} s"
+        );
         // Once known, known for good.
         assert!(
             live.quality[known..].iter().all(|q| !q.identifying),

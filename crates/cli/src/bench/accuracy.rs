@@ -191,25 +191,24 @@ pub fn run(args: &Args) -> Result<()> {
                     ..RunOptions::default()
                 };
                 let (series, identifying) = shown(method.run(&input, &options));
-                let s = if method == Method::BestAnyMounting || series.caveats.sign_unknown {
+                let sign_free = method == Method::BestAnyMounting || series.caveats.sign_unknown;
+                let s = if sign_free {
                     score_either_sign(&series.samples, &trial.truth, trial.min_plateau_s)
                 } else {
                     score(&series.samples, &trial.truth, trial.min_plateau_s)
                 };
+                let aside = if sign_free {
+                    " (sign and offset aside)"
+                } else {
+                    ""
+                };
                 let label = format!(
-                    "{} (units' history: {} other trials){identifying}",
+                    "{} (units' history: {} other trials){aside}{identifying}",
                     method.name(),
                     history[0].trials
                 );
                 print_row(&trial.name, &label, &s);
-                println!(
-                    "{}",
-                    by_confidence(
-                        &series,
-                        &trial.truth,
-                        method == Method::BestAnyMounting || series.caveats.sign_unknown
-                    )
-                );
+                println!("{}", by_confidence(&series, &trial.truth, sign_free));
             }
         }
         if let Some(python) = &args.peers {

@@ -1,6 +1,6 @@
 //! A recording's two sensor streams, ready for a method: roles assigned,
 //! timestamps unwrapped, counts converted to g and deg/s, and both clocks
-//! mapped onto one time base (the protocol crate's [`ClockFit`]: host times
+//! mapped onto one time base (the protocol crate's [`ClockFit`](jointlab_protocol::ClockFit): host times
 //! when every row has one, else both streams aligned on their first samples).
 //!
 //! | file | owns |

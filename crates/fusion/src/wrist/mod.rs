@@ -19,7 +19,9 @@
 //! | `axes` | the joint's axes from the motion itself (automatic axis calibration) |
 //! | `hinge` | a one-axis joint: its axis in each sensor from the gyroscopes and the axis's tilt, the heading from the axis, the angle about it |
 //! | `refit` | the same, causal: refitted as a live stream goes |
+//! | `search` | the axes from every direction, for a mounting not known at all, in steps a live stream can spread |
 //! | `stream` | the causal form (the live view's) |
+//! | `live_search` | the search from every direction, causal, for a stream whose mounting is not known at all |
 //! | `watch` | the joint model a live stream follows, chosen as the motion shows it |
 //! | `offline` | the whole-trial form: forward and backward passes blended; the joint model (hinge, two-axis wrist, any mounting) chosen from the data |
 
@@ -28,10 +30,12 @@ mod combine;
 mod declip;
 mod heading;
 mod hinge;
+mod live_search;
 mod mounting;
 mod offline;
 mod params;
 mod refit;
+mod search;
 mod selfcal;
 mod sensor;
 mod stream;

@@ -12,7 +12,7 @@ use alloc::collections::VecDeque;
 
 /// Samples kept at most this often, s.
 const STRIDE_S: f64 = 0.1;
-/// Fits are not trusted beyond this from the nominal mounting, deg.
+/// Fits are not trusted beyond this from the anchor's axes, deg.
 const MAX_FROM_NOMINAL_DEG: f64 = 35.0;
 /// The largest residual that still counts as the universal joint, deg.
 /// Above the offline fit's 3 deg: causal orientations are rougher (no
@@ -36,6 +36,9 @@ pub struct AxisRefit {
     fit: Option<(AxisFit, Mounting)>,
     /// The last finished fit's verdict on the mounting in use.
     fits: Option<bool>,
+    /// The mounting the fits must stay near: the contract's, or one a
+    /// search from every direction found ([`Self::anchored`]).
+    anchor: Mounting,
 }
 
 impl Default for AxisRefit {
@@ -52,13 +55,25 @@ impl Default for AxisRefit {
             },
             fit: None,
             fits: None,
+            anchor: Mounting::NOMINAL,
         }
     }
 }
 
 impl AxisRefit {
+    /// Refitting near `anchor`, a mounting a search found to fit (so the
+    /// verdict starts as fitting). An adopted fit keeps the anchor's turns
+    /// about its axes, which set the angles' zeros.
+    pub fn anchored(anchor: Mounting) -> Self {
+        Self {
+            fits: Some(true),
+            anchor,
+            ..Self::default()
+        }
+    }
+
     /// Whether the last finished fit found the motion explained by a
-    /// universal joint near the contract's mounting (`None` before the first).
+    /// universal joint near the anchor (`None` before the first).
     pub fn mounting_fits(&self) -> Option<bool> {
         self.fits
     }
@@ -92,11 +107,12 @@ impl AxisRefit {
             let plausible = |axis: glam::DVec3, nominal: glam::DVec3| {
                 axis.angle_between(nominal).to_degrees() < MAX_FROM_NOMINAL_DEG
             };
-            // Whether a universal joint near the contract's mounting explains
-            // the motion: not when none does, nor when the motion pins one
-            // far from it (unexcited directions may wander: no matter).
-            let near = plausible(result.mounting.flexion_axis(), glam::DVec3::Y)
-                && plausible(result.mounting.deviation_axis(), glam::DVec3::Z);
+            // Whether a universal joint near the anchor explains the
+            // motion: not when none does, nor when the motion pins one far
+            // from it (unexcited directions may wander: no matter).
+            let anchor = self.anchor;
+            let near = plausible(result.mounting.flexion_axis(), anchor.flexion_axis())
+                && plausible(result.mounting.deviation_axis(), anchor.deviation_axis());
             // Where the motion pinned some directions only, the mounting in
             // use fits when it explains the motion as well as the fit does
             // along them ([`super::axes::AxisEstimate::residual_at`]).
@@ -109,11 +125,8 @@ impl AxisRefit {
                 });
             }
             // A mounting set meanwhile by someone else wins.
-            return (result.identified
-                && !moved_meanwhile
-                && plausible(result.mounting.flexion_axis(), glam::DVec3::Y)
-                && plausible(result.mounting.deviation_axis(), glam::DVec3::Z))
-            .then_some(result.mounting);
+            return (result.identified && !moved_meanwhile && near)
+                .then(|| self.keeping_anchor_zeros(result.mounting));
         }
         // The first fit as soon as the window can give a verdict; then on schedule.
         let due = match self.next_fit_s {
@@ -127,5 +140,21 @@ impl AxisRefit {
         let window = self.samples.iter().copied().collect();
         self.fit = Some((AxisFit::new(window, current, self.params), current));
         None
+    }
+
+    /// `fitted`'s axes, each frame turned from the anchor's by the
+    /// smallest rotation onto them (the contract's anchor: `fitted` itself).
+    fn keeping_anchor_zeros(&self, fitted: Mounting) -> Mounting {
+        let anchor = self.anchor;
+        if anchor == Mounting::NOMINAL {
+            return fitted;
+        }
+        let onto = |from: glam::DVec3, to: glam::DVec3| glam::DQuat::from_rotation_arc(from, to);
+        Mounting {
+            forearm: (onto(anchor.flexion_axis(), fitted.flexion_axis()) * anchor.forearm)
+                .normalize(),
+            hand: (onto(anchor.deviation_axis(), fitted.deviation_axis()) * anchor.hand)
+                .normalize(),
+        }
     }
 }

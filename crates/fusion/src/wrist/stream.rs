@@ -6,6 +6,7 @@
 
 use super::axes::AxisSample;
 use super::combine::{Combiner, ForearmAt};
+use super::live_search::LiveSearch;
 use super::mounting::Mounting;
 use super::refit::AxisRefit;
 use super::selfcal::SelfCalibration;
@@ -35,6 +36,11 @@ pub struct WristStream {
     combiner: Combiner,
     /// The causal axis fit, unless the mounting was given.
     refit: Option<AxisRefit>,
+    /// The search from every direction, unless the mounting was given.
+    search: Option<LiveSearch>,
+    /// The mounting in use was found by that search: flexion's sign is
+    /// not known.
+    searched: bool,
     /// Which joint model the angles follow ([`super::watch`]).
     watch: ModelWatch,
     /// The refit turned the mounting from the contract's further than
@@ -52,6 +58,7 @@ impl WristStream {
     pub fn new(params: WristParams, clip_dps: f64) -> Self {
         let mut stream = Self::with_mounting(params, clip_dps, Mounting::NOMINAL);
         stream.refit = Some(AxisRefit::default());
+        stream.search = Some(LiveSearch::new(params));
         stream
     }
 
@@ -67,6 +74,8 @@ impl WristStream {
             forearm_recent: VecDeque::new(),
             combiner: Combiner::new(params, mounting),
             refit: None,
+            search: None,
+            searched: false,
             watch: ModelWatch::default(),
             zero_unknown: false,
             turned_adoptions: 0,
@@ -86,7 +95,7 @@ impl WristStream {
 
     /// Learns the gyroscope scale of each unit on its first trial
     /// ([hand, forearm]: `true` where the unit has no history) from the
-    /// trial as it goes ([`super::selfcal::Learner`]). A unit with a
+    /// trial as it goes (the self-calibration's learner). A unit with a
     /// history keeps the calibration it gives: a fit from this trial's
     /// first blocks would only move it (on the simulated units' steppers
     /// trials, merging the two read up to 15 % worse).
@@ -164,16 +173,23 @@ impl WristStream {
                 self.hand.bias_from_rest_only();
                 self.forearm.bias_from_rest_only();
             }
-            // Two axes turning, and no universal joint from the contract's
-            // mounting explains it: the mounting is not known.
-            let unfit = self.watch.model() == JointModel::Wrist
-                && !self.watch.caveats().deviation_not_measured
-                && self.refit.as_ref().and_then(|r| r.mounting_fits()) == Some(false);
-            self.watch.set_mounting_not_identified(unfit);
-            self.zero_unknown = self.refit.is_some()
-                && self.watch.model() == JointModel::Wrist
-                && !self.watch.caveats().deviation_not_measured
-                && self.turned_adoptions >= 2;
+            // Two axes turning, and no universal joint from the mounting
+            // in use explains it: the mounting is not known, and a search
+            // from every direction is wanted.
+            let two_axes = self.watch.model() == JointModel::Wrist
+                && !self.watch.caveats().deviation_not_measured;
+            let wanted =
+                two_axes && self.refit.as_ref().and_then(|r| r.mounting_fits()) == Some(false);
+            if self.search_axes(&hand, &forearm, wanted) {
+                // This pair under the mounting found.
+                sample = self.combiner.combine(&hand, &forearm);
+            }
+            let unfit =
+                two_axes && self.refit.as_ref().and_then(|r| r.mounting_fits()) == Some(false);
+            let searching = self.search.as_ref().is_some_and(|s| s.pending(unfit));
+            self.watch.set_mounting_not_identified(unfit && !searching);
+            self.zero_unknown =
+                self.refit.is_some() && two_axes && !self.searched && self.turned_adoptions >= 2;
             if unfit {
                 sample.quality.confidence = sample.quality.confidence.min(UNIDENTIFIED_CONFIDENCE);
             } else if self.zero_unknown
@@ -184,12 +200,14 @@ impl WristStream {
                 sample.quality.confidence = sample.quality.confidence.min(ZERO_UNKNOWN_CONFIDENCE);
             }
             // The two-axis model gives no angle before the first axis fit's
-            // verdict on the mounting.
-            let awaiting_axes = self.watch.model() == JointModel::Wrist
-                && self
-                    .refit
-                    .as_ref()
-                    .is_some_and(|r| r.mounting_fits().is_none());
+            // verdict on the mounting, nor, where it does not fit, before
+            // the first search's.
+            let awaiting_axes = searching
+                || self.watch.model() == JointModel::Wrist
+                    && self
+                        .refit
+                        .as_ref()
+                        .is_some_and(|r| r.mounting_fits().is_none());
             if awaiting_axes {
                 sample.quality.confidence = sample.quality.confidence.min(IDENTIFYING_CONFIDENCE);
                 sample.quality.identifying = true;
@@ -217,7 +235,7 @@ impl WristStream {
             sample.quality.confidence = sample
                 .quality
                 .confidence
-                .min(self.watch.caveats().confidence_cap());
+                .min(self.caveats().confidence_cap());
             out(sample);
         }
     }
@@ -229,10 +247,28 @@ impl WristStream {
 
     /// What the stream cannot tell, as far as its model knows now.
     pub fn caveats(&self) -> Caveats {
+        let watched = self.watch.caveats();
         Caveats {
             zero_unknown: self.zero_unknown,
-            ..self.watch.caveats()
+            sign_unknown: watched.sign_unknown || self.searched,
+            ..watched
         }
+    }
+
+    /// Steps the search from every direction; adopts what it finds, with
+    /// the refit from then on anchored there. Whether it adopted one.
+    fn search_axes(&mut self, hand: &SensorEstimate, forearm: &ForearmAt, wanted: bool) -> bool {
+        let Some(search) = self.search.as_mut() else {
+            return false;
+        };
+        let Some((mounting, heading_rad)) = search.observe(hand, forearm, wanted) else {
+            return false;
+        };
+        self.combiner = Combiner::new(self.params, mounting).with_heading(heading_rad);
+        self.refit = Some(AxisRefit::anchored(mounting));
+        self.searched = true;
+        self.turned_adoptions = 0;
+        true
     }
 
     /// Offers a confident pair to the axis fit; adopts what it finds.

@@ -7,12 +7,12 @@
 use super::blend::Blended;
 use super::hinge_pass::HingeThinning;
 use super::passes::Passes;
-use super::search::AxisThinning;
 use super::{nominal_fits, AxisSearch};
 use crate::output::{AngleSeries, Caveats, WristSample};
 use crate::wrist::axes::AxisEstimate;
 use crate::wrist::combine::Combiner;
 use crate::wrist::mounting::Mounting;
+use crate::wrist::search::AxisThinning;
 use crate::wrist::WristParams;
 use alloc::vec::Vec;
 

@@ -11,11 +11,12 @@
 //!
 //! Between pairing and combining, the joint's axes are fitted to the
 //! motion ([`super::axes`]): from the nominal mounting for `best` (sensors
-//! placed roughly as the contract says), from every direction for an
-//! unknown mounting. An estimate the motion did not show is not used. A
-//! mounting found from every direction has its zeros set at the motion's
-//! middle ([`axes::centred`]) and each pass's heading primed from what
-//! follows (`primed_heading`).
+//! placed roughly as the contract says), from every direction
+//! ([`super::search`], shared with the live form) for an unknown
+//! mounting. An estimate the motion did not show is not used. A mounting
+//! found from every direction has its zeros set at the motion's middle
+//! ([`axes::centred`]) and each pass's heading primed from what follows
+//! ([`primed_heading`]).
 //!
 //! | file | owns |
 //! | --- | --- |
@@ -23,17 +24,16 @@
 //! | `blend.rs` | the two passes blended by confidence |
 //! | `passes.rs` | each sensor's estimator over the trial, both ways, and the pairs |
 //! | `hinge_pass.rs` | a one-axis joint: its fit, axes and each pass's angle about them |
-//! | `search.rs` | the joint's axes refined from a start or searched from every direction; a pass's primed heading |
 
 mod blend;
 mod hinge_pass;
 mod lean;
 mod passes;
-mod search;
 
 use super::axes::{AxisEstimate, AxisParams};
 use super::combine::{Combiner, ForearmAt};
 use super::mounting::Mounting;
+use super::search::{primed_heading, refine_axes, search_axes};
 use super::selfcal::{SelfCalibration, UnitEvidence};
 use super::sensor::SensorEstimate;
 use super::stream::WristStream;
@@ -48,7 +48,6 @@ use glam::DVec3;
 use hinge_pass::{fit_hinge, hinge_series, HingeModel};
 use lean::{lean, lean_plan};
 use passes::{end_biases, Passes};
-use search::{primed_heading, refine_axes, search_axes};
 
 const DEG: f64 = core::f64::consts::PI / 180.0;
 

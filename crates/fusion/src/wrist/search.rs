@@ -1,7 +1,7 @@
 //! The joint's axes from the motion: refined from a start, or searched
 //! from every direction; and a pass's heading primed from what follows.
 
-use crate::wrist::axes::{self, AxisEstimate, AxisParams, AxisSample};
+use crate::wrist::axes::{self, AxisEstimate, AxisFit, AxisParams, AxisSample};
 use crate::wrist::combine::{Combiner, ForearmAt};
 use crate::wrist::mounting::Mounting;
 use crate::wrist::sensor::SensorEstimate;
@@ -22,7 +22,7 @@ const PRIME_S: f64 = 60.0;
 /// deviation 50 where the truth was 0 and 0), a still start gave the
 /// tracker no motion to leave it by, and it took 10 s of motion and more
 /// to reach the truth.
-pub(super) fn primed_heading(
+pub(crate) fn primed_heading(
     pairs: &[(SensorEstimate, ForearmAt)],
     params: &WristParams,
     mounting: Mounting,
@@ -72,7 +72,7 @@ fn axis_samples(
 
 /// The axis fit's samples taken from a pass as it goes: confident pairs,
 /// a stride apart, with the heading tracked under a mounting.
-pub(super) struct AxisThinning {
+pub(crate) struct AxisThinning {
     combiner: Combiner,
     start: Mounting,
     stride_ms: f64,
@@ -82,7 +82,7 @@ pub(super) struct AxisThinning {
 
 impl AxisThinning {
     /// For the fit from `start` ([`refine_axes`]).
-    pub(super) fn new(params: &WristParams, start: Mounting) -> Self {
+    pub(crate) fn new(params: &WristParams, start: Mounting) -> Self {
         Self::with_stride(params, start, AXIS_FIT_STRIDE_MS)
     }
 
@@ -96,7 +96,7 @@ impl AxisThinning {
         }
     }
 
-    pub(super) fn push(&mut self, (h, f): &(SensorEstimate, ForearmAt)) {
+    pub(crate) fn push(&mut self, (h, f): &(SensorEstimate, ForearmAt)) {
         let confidence = self.combiner.track_heading(h, f);
         if h.own_ms >= self.next_ms && confidence > 0.5 {
             self.next_ms = h.own_ms + self.stride_ms;
@@ -110,14 +110,14 @@ impl AxisThinning {
     }
 
     /// The fit from the start on the samples taken ([`refine_axes`]).
-    pub(super) fn estimate(&self) -> AxisEstimate {
+    pub(crate) fn estimate(&self) -> AxisEstimate {
         axes::estimate(&self.samples, self.start, &AxisParams::default())
     }
 }
 
 /// The axis fit from `start` (the knots start from the heading tracked
 /// with `start`'s axes and are fitted with the axes).
-pub(super) fn refine_axes(
+pub(crate) fn refine_axes(
     pairs: &[(SensorEstimate, ForearmAt)],
     params: &WristParams,
     start: Mounting,
@@ -131,50 +131,108 @@ pub(super) fn refine_axes(
 /// samples, the best refined, its zeros set at the middle of the motion
 /// ([`axes::centred`]). Two different solutions that fit about as well
 /// make the result ambiguous, so not identified.
-pub(super) fn search_axes(
+pub(crate) fn search_axes(
     pairs: &[(SensorEstimate, ForearmAt)],
     params: &WristParams,
 ) -> AxisEstimate {
-    let quick = AxisParams {
-        iterations: 8,
-        ..AxisParams::default()
-    };
-    let mut next_ms = f64::NEG_INFINITY;
-    let screen: Vec<(SensorEstimate, ForearmAt)> = pairs
-        .iter()
-        .filter(|(h, _)| {
-            let due = h.own_ms >= next_ms;
-            if due {
-                next_ms = h.own_ms + SCREEN_TRACK_MS;
-            }
-            due
-        })
-        .copied()
-        .collect();
-    let mut fits: Vec<AxisEstimate> = candidate_mountings()
-        .into_iter()
-        .map(|start| {
-            let samples = axis_samples(&screen, params, start, AXIS_SEARCH_STRIDE_MS);
-            axes::estimate(&samples, start, &quick)
-        })
-        .collect();
-    fits.sort_by(|a, b| a.residual_deg.total_cmp(&b.residual_deg));
-    let Some(best) = fits.iter().find(|f| f.identified).copied() else {
-        return refine_axes(pairs, params, Mounting::NOMINAL);
-    };
-    // Any fit as good, identified or not (a flat direction is a family of
-    // solutions), with other axes: the motion cannot tell them apart.
-    let ambiguous = fits.iter().any(|f| {
-        f.residual_deg <= best.residual_deg + AMBIGUOUS_WITHIN_DEG && !f.same_axes(&best, 10.0)
-    });
-    let mut refined = refine_axes(pairs, params, best.mounting);
-    let samples = axis_samples(pairs, params, refined.mounting, AXIS_FIT_STRIDE_MS);
-    refined.mounting = axes::centred(refined.mounting, &samples);
-    if ambiguous {
-        refined.ambiguous = true;
-        refined.identified = false;
+    let mut search = MountingSearch::new(pairs, params);
+    loop {
+        if let Some(found) = search.step(pairs) {
+            return found;
+        }
     }
-    refined
+}
+
+/// [`search_axes`] in steps (one start's quick fit, or one Gauss-Newton
+/// step of the refinement), so a live stream spreads the search over its
+/// packets.
+#[derive(Clone, Debug)]
+pub(crate) struct MountingSearch {
+    params: WristParams,
+    /// The pairs the quick fits track their headings on, [`SCREEN_TRACK_MS`] apart.
+    screen: Vec<(SensorEstimate, ForearmAt)>,
+    starts: Vec<Mounting>,
+    fits: Vec<AxisEstimate>,
+    /// The refinement of the best start, once every start is fitted, and
+    /// whether another start fits as well.
+    refining: Option<(AxisFit, bool)>,
+}
+
+impl MountingSearch {
+    pub(crate) fn new(pairs: &[(SensorEstimate, ForearmAt)], params: &WristParams) -> Self {
+        let mut next_ms = f64::NEG_INFINITY;
+        let screen = pairs
+            .iter()
+            .filter(|(h, _)| {
+                let due = h.own_ms >= next_ms;
+                if due {
+                    next_ms = h.own_ms + SCREEN_TRACK_MS;
+                }
+                due
+            })
+            .copied()
+            .collect();
+        let starts = candidate_mountings();
+        Self {
+            params: *params,
+            screen,
+            fits: Vec::with_capacity(starts.len()),
+            starts,
+            refining: None,
+        }
+    }
+
+    /// The next piece of the search on `pairs` (the same at every step):
+    /// its result once it is done.
+    ///
+    /// The result is the best start refined, or, where no start identified
+    /// the axes (each start's quick fit sees a quarter of the samples, so
+    /// on a short window none may), the fit from the nominal mounting;
+    /// either, once identified, with its zeros centred.
+    pub(crate) fn step(&mut self, pairs: &[(SensorEstimate, ForearmAt)]) -> Option<AxisEstimate> {
+        let params = &self.params;
+        if let Some(&start) = self.starts.get(self.fits.len()) {
+            let quick = AxisParams {
+                iterations: 8,
+                ..AxisParams::default()
+            };
+            let samples = axis_samples(&self.screen, params, start, AXIS_SEARCH_STRIDE_MS);
+            self.fits.push(axes::estimate(&samples, start, &quick));
+            return None;
+        }
+        let Some((fit, ambiguous)) = self.refining.as_mut() else {
+            self.fits
+                .sort_by(|a, b| a.residual_deg.total_cmp(&b.residual_deg));
+            let best = self.fits.iter().find(|f| f.identified).copied();
+            // Any fit as good, identified or not (a flat direction is a
+            // family of solutions), with other axes: the motion cannot
+            // tell them apart.
+            let ambiguous = best.is_some_and(|best| {
+                self.fits.iter().any(|f| {
+                    f.residual_deg <= best.residual_deg + AMBIGUOUS_WITHIN_DEG
+                        && !f.same_axes(&best, 10.0)
+                })
+            });
+            let start = best.map_or(Mounting::NOMINAL, |b| b.mounting);
+            let samples = axis_samples(pairs, params, start, AXIS_FIT_STRIDE_MS);
+            let fit = AxisFit::new(samples, start, AxisParams::default());
+            self.refining = Some((fit, ambiguous));
+            return None;
+        };
+        if !fit.step() {
+            return None;
+        }
+        let mut refined = fit.result();
+        if refined.identified {
+            let samples = axis_samples(pairs, params, refined.mounting, AXIS_FIT_STRIDE_MS);
+            refined.mounting = axes::centred(refined.mounting, &samples);
+        }
+        if *ambiguous {
+            refined.ambiguous = true;
+            refined.identified = false;
+        }
+        Some(refined)
+    }
 }
 
 /// Starting mountings for an unknown mounting: each sensor's joint axis
