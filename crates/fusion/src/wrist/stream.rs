@@ -201,9 +201,12 @@ impl WristStream {
             }
             // The two-axis model gives no angle before the first axis fit's
             // verdict on the mounting, nor, where it does not fit, before
-            // the first search's.
+            // a search's. A hinge the hinge fit found near the contract's
+            // mounting (read by the two-axis model) needs neither: that fit
+            // has judged the mounting already (on the real Song shafts at
+            // 9 s, the two-axis fit at 13.6 s).
             let awaiting_axes = searching
-                || self.watch.model() == JointModel::Wrist
+                || two_axes
                     && self
                         .refit
                         .as_ref()
