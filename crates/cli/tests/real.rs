@@ -8,7 +8,7 @@ mod common;
 use common::{jointlab, temp_dir};
 use flate2::read::MultiGzDecoder;
 use jointlab_fusion::AngleSample;
-use jointlab_score::{score_either_sign, TruthSample};
+use jointlab_score::{score, score_either_sign, TruthSample};
 use std::io::Read;
 use std::path::PathBuf;
 
@@ -20,12 +20,20 @@ fn real(name: &str) -> PathBuf {
 
 /// The output's samples and confidences; the stderr text.
 fn angles(name: &str) -> (Vec<AngleSample>, Vec<f64>, String) {
-    let dir = temp_dir(&format!("real-{name}"));
+    angles_by(name, "best")
+}
+
+/// The same with `method`; a live form's samples without an angle
+/// (identifying) left out.
+fn angles_by(name: &str, method: &str) -> (Vec<AngleSample>, Vec<f64>, String) {
+    let dir = temp_dir(&format!("real-{name}-{method}"));
     let out_path = dir.join("angles.csv");
     let recording = real(&format!("{name}.rec.csv.gz"));
     let out = jointlab(&[
         "angles",
         recording.to_str().unwrap(),
+        "--method",
+        method,
         "-o",
         out_path.to_str().unwrap(),
     ]);
@@ -39,6 +47,9 @@ fn angles(name: &str) -> (Vec<AngleSample>, Vec<f64>, String) {
     let mut confidence = Vec::new();
     for line in text.lines().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
+        if f[1].is_empty() {
+            continue;
+        }
         samples.push(AngleSample {
             time_s: f[0].parse().unwrap(),
             flexion_deg: f[1].parse().unwrap(),
@@ -102,5 +113,25 @@ fn a_vertical_hinge_says_its_heading_is_unobservable() {
         sorted[sorted.len() / 2] < 0.5,
         "median {}",
         sorted[sorted.len() / 2]
+    );
+}
+
+/// The live form on the shaft along gravity: within the first-trial target
+/// (twice the offline error, or 1 deg) and no worse than the best causal
+/// peer, VQF 6D alone, which reads 2.03 deg here (`docs/accuracy.md`). With
+/// what motion taught each gyroscope of its bias along the vertical before
+/// the hinge was found kept, it read 3.05.
+#[test]
+fn the_live_form_on_a_vertical_hinge_is_no_worse_than_vqf_alone() {
+    let name = "song-yaw_medium";
+    let truth = truth(name);
+    let (offline, _, _) = angles(name);
+    let offline = score_either_sign(&offline, &truth, 0.0).rmse_offset_free_deg;
+    let (live, _, stderr) = angles_by(name, "best-streaming");
+    assert!(stderr.contains("heading unobservable"), "{stderr}");
+    let live = score(&live, &truth, 0.0).rmse_offset_free_deg;
+    assert!(
+        live <= (2.0 * offline).max(1.0) && live <= 2.03,
+        "live {live:.2}, offline {offline:.2}"
     );
 }

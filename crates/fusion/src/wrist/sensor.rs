@@ -81,6 +81,9 @@ pub struct SensorTracker {
     latest: Option<SensorEstimate>,
     /// The gyroscope bias VQF starts from, rad/s, when known.
     initial_bias_rad_s: Option<DVec3>,
+    /// The bias as rest alone gave it: at the last sample at rest, or
+    /// else the one VQF started from, rad/s.
+    rest_bias_rad_s: DVec3,
     /// The unit's own errors, corrected in every sample (after the
     /// clipped peaks are rebuilt, which works on the raw full scale).
     calibration: SelfCalibration,
@@ -105,6 +108,7 @@ impl SensorTracker {
             ready: Vec::new(),
             latest: None,
             initial_bias_rad_s: None,
+            rest_bias_rad_s: DVec3::ZERO,
             calibration: SelfCalibration::default(),
             learner: None,
         }
@@ -128,6 +132,7 @@ impl SensorTracker {
     /// offline form's later passes start from what an earlier pass learnt.
     pub fn with_initial_bias(mut self, bias_rad_s: DVec3) -> Self {
         self.initial_bias_rad_s = Some(bias_rad_s);
+        self.rest_bias_rad_s = bias_rad_s;
         self
     }
 
@@ -144,11 +149,22 @@ impl SensorTracker {
     /// The sampling interval in use, ms.
     /// Learns the gyroscope's bias at rest only from now on (and, before
     /// the estimator starts, from its start): for a turn about the vertical,
-    /// whose bias along it no motion shows.
+    /// whose bias along it no motion shows. What motion taught of the bias
+    /// along the vertical so far is noise, and is undone: the component
+    /// goes back to what rest gave (on the real yaw shaft, the live form
+    /// read 3.05 deg with it kept, 1.69 with it undone).
     pub fn bias_from_rest_only(&mut self) {
+        if !self.params.vqf.motion_bias_est_enabled {
+            return;
+        }
         self.params.vqf.motion_bias_est_enabled = false;
+        let rest = self.rest_bias_rad_s;
         if let Some(vqf) = self.vqf.as_mut() {
             vqf.set_motion_bias_est_enabled(false);
+            let up = vqf.quat_6d().inverse() * DVec3::Z;
+            let mut state = *vqf.state();
+            state.bias_rad_s += up * (rest - state.bias_rad_s).dot(up);
+            vqf.set_state(state);
         }
     }
 
@@ -270,6 +286,9 @@ impl SensorTracker {
         });
         vqf.update_gyr(gyr, (step_ms / 1000.0).clamp(0.0, MAX_STEP_S));
         vqf.update_acc(acc_g * STANDARD_GRAVITY_M_S2);
+        if vqf.rest_detected() {
+            self.rest_bias_rad_s = vqf.bias_estimate().0;
+        }
         let settled = |since_s: f64| 1.0 - libm::exp(-since_s / p.settle_s);
         let confidence = if t.saturated {
             0.0
