@@ -79,12 +79,26 @@ impl LiveSearch {
     /// Keeps the pair, steps a running search, and starts one when it is
     /// `wanted` (the mounting in use does not explain the motion) and due.
     /// A mounting found, with the heading offset under it at this pair, rad.
+    ///
+    /// `fits`: the mounting in use explains the motion. Then nothing is
+    /// kept (a search running is dropped), so a session whose sensors sit
+    /// as the contract says holds no pairs once its first verdict is in:
+    /// two minutes of them are some 0.7 MB a stream.
     pub fn observe(
         &mut self,
         hand: &SensorEstimate,
         forearm: &ForearmAt,
         wanted: bool,
+        fits: bool,
     ) -> Option<(Mounting, f64)> {
+        if fits {
+            if !self.recent.is_empty() || self.job.is_some() {
+                self.recent = VecDeque::new();
+                self.job = None;
+                self.unconfirmed = None;
+            }
+            return None;
+        }
         let due = self
             .recent
             .back()

@@ -178,9 +178,9 @@ impl WristStream {
             // from every direction is wanted.
             let two_axes = self.watch.model() == JointModel::Wrist
                 && !self.watch.caveats().deviation_not_measured;
-            let wanted =
-                two_axes && self.refit.as_ref().and_then(|r| r.mounting_fits()) == Some(false);
-            if self.search_axes(&hand, &forearm, wanted) {
+            let verdict = self.refit.as_ref().and_then(|r| r.mounting_fits());
+            let wanted = two_axes && verdict == Some(false);
+            if self.search_axes(&hand, &forearm, wanted, verdict == Some(true)) {
                 // This pair under the mounting found.
                 sample = self.combiner.combine(&hand, &forearm);
             }
@@ -260,11 +260,17 @@ impl WristStream {
 
     /// Steps the search from every direction; adopts what it finds, with
     /// the refit from then on anchored there. Whether it adopted one.
-    fn search_axes(&mut self, hand: &SensorEstimate, forearm: &ForearmAt, wanted: bool) -> bool {
+    fn search_axes(
+        &mut self,
+        hand: &SensorEstimate,
+        forearm: &ForearmAt,
+        wanted: bool,
+        fits: bool,
+    ) -> bool {
         let Some(search) = self.search.as_mut() else {
             return false;
         };
-        let Some((mounting, heading_rad)) = search.observe(hand, forearm, wanted) else {
+        let Some((mounting, heading_rad)) = search.observe(hand, forearm, wanted, fits) else {
             return false;
         };
         self.combiner = Combiner::new(self.params, mounting).with_heading(heading_rad);
