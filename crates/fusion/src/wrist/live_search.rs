@@ -28,9 +28,9 @@ const STRIDE_MS: f64 = 50.0;
 /// The window kept, ms.
 const WINDOW_MS: f64 = 120_000.0;
 /// A search that did not identify the axes is tried again this much later, s.
-pub const RETRY_S: f64 = 30.0;
+const RETRY_S: f64 = 30.0;
 /// A search that did is checked by another this much later, s.
-pub const CONFIRM_S: f64 = 10.0;
+const CONFIRM_S: f64 = 10.0;
 /// The two searches' axes agree within this, deg.
 const AGREE_WITHIN_DEG: f64 = 5.0;
 
@@ -67,6 +67,11 @@ impl LiveSearch {
         }
     }
 
+    /// Whether a search found the mounting in use.
+    pub fn found(&self) -> bool {
+        self.found
+    }
+
     /// Whether the stream awaits a search's mounting: one is `wanted`,
     /// none has been found, and the motion may yet show one. Where it
     /// cannot (the last search found the joint turned about one axis
@@ -82,8 +87,8 @@ impl LiveSearch {
     ///
     /// `fits`: the mounting in use explains the motion. Then nothing is
     /// kept (a search running is dropped), so a session whose sensors sit
-    /// as the contract says holds no pairs once its first verdict is in:
-    /// two minutes of them are some 0.7 MB a stream.
+    /// as the contract says holds no pairs once its first verdict is in
+    /// (kept, the live view's four sensors grew the wasm memory by 1.2 MB).
     pub fn observe(
         &mut self,
         hand: &SensorEstimate,

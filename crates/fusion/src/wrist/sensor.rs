@@ -287,7 +287,7 @@ impl SensorTracker {
         vqf.update_gyr(gyr, (step_ms / 1000.0).clamp(0.0, MAX_STEP_S));
         vqf.update_acc(acc_g * STANDARD_GRAVITY_M_S2);
         if vqf.rest_detected() {
-            self.rest_bias_rad_s = vqf.bias_estimate().0;
+            self.rest_bias_rad_s = vqf.state().bias_rad_s;
         }
         let settled = |since_s: f64| 1.0 - libm::exp(-since_s / p.settle_s);
         let confidence = if t.saturated {

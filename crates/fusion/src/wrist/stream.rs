@@ -38,9 +38,6 @@ pub struct WristStream {
     refit: Option<AxisRefit>,
     /// The search from every direction, unless the mounting was given.
     search: Option<LiveSearch>,
-    /// The mounting in use was found by that search: flexion's sign is
-    /// not known.
-    searched: bool,
     /// Which joint model the angles follow ([`super::watch`]).
     watch: ModelWatch,
     /// The refit turned the mounting from the contract's further than
@@ -75,7 +72,6 @@ impl WristStream {
             combiner: Combiner::new(params, mounting),
             refit: None,
             search: None,
-            searched: false,
             watch: ModelWatch::default(),
             zero_unknown: false,
             turned_adoptions: 0,
@@ -189,7 +185,7 @@ impl WristStream {
             let searching = self.search.as_ref().is_some_and(|s| s.pending(unfit));
             self.watch.set_mounting_not_identified(unfit && !searching);
             self.zero_unknown =
-                self.refit.is_some() && two_axes && !self.searched && self.turned_adoptions >= 2;
+                self.refit.is_some() && two_axes && !self.searched() && self.turned_adoptions >= 2;
             if unfit {
                 sample.quality.confidence = sample.quality.confidence.min(UNIDENTIFIED_CONFIDENCE);
             } else if self.zero_unknown
@@ -253,9 +249,15 @@ impl WristStream {
         let watched = self.watch.caveats();
         Caveats {
             zero_unknown: self.zero_unknown,
-            sign_unknown: watched.sign_unknown || self.searched,
+            sign_unknown: watched.sign_unknown || self.searched(),
             ..watched
         }
+    }
+
+    /// The mounting in use was found by the search from every direction:
+    /// flexion's sign is not known.
+    fn searched(&self) -> bool {
+        self.search.as_ref().is_some_and(LiveSearch::found)
     }
 
     /// Steps the search from every direction; adopts what it finds, with
@@ -275,7 +277,6 @@ impl WristStream {
         };
         self.combiner = Combiner::new(self.params, mounting).with_heading(heading_rad);
         self.refit = Some(AxisRefit::anchored(mounting));
-        self.searched = true;
         self.turned_adoptions = 0;
         true
     }
