@@ -26,9 +26,22 @@ fn angles(name: &str) -> (Vec<AngleSample>, Vec<f64>, String) {
 /// The same with `method`; a live form's samples without an angle
 /// (identifying) left out.
 fn angles_by(name: &str, method: &str) -> (Vec<AngleSample>, Vec<f64>, String) {
-    let dir = temp_dir(&format!("real-{name}-{method}"));
+    angles_of(
+        &real(&format!("{name}.rec.csv.gz")),
+        &format!("{name}-{method}"),
+        method,
+    )
+}
+
+/// The same for the recording at `recording` (`tag` names the output's
+/// folder).
+fn angles_of(
+    recording: &std::path::Path,
+    tag: &str,
+    method: &str,
+) -> (Vec<AngleSample>, Vec<f64>, String) {
+    let dir = temp_dir(&format!("real-{tag}"));
     let out_path = dir.join("angles.csv");
-    let recording = real(&format!("{name}.rec.csv.gz"));
     let out = jointlab(&[
         "angles",
         recording.to_str().unwrap(),
@@ -134,4 +147,125 @@ fn the_live_form_on_a_vertical_hinge_is_no_worse_than_vqf_alone() {
         live <= (2.0 * offline).max(1.0) && live <= 2.03,
         "live {live:.2}, offline {offline:.2}"
     );
+}
+
+/// A unit quaternion `[w, x, y, z]` as a rotation matrix.
+fn rotation(q: [f64; 4]) -> [[f64; 3]; 3] {
+    let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let [w, x, y, z] = q.map(|v| v / n);
+    [
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - z * w),
+            2.0 * (x * z + y * w),
+        ],
+        [
+            2.0 * (x * y + z * w),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - x * w),
+        ],
+        [
+            2.0 * (x * z - y * w),
+            2.0 * (y * z + x * w),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
+    ]
+}
+
+/// The real recording `name` as if each sensor had been strapped on turned
+/// by its rotation (`[hand, forearm]`, quaternions `[w, x, y, z]`): every
+/// reading's three axes turned, rounded back to counts. The path of the
+/// copy.
+fn turned(name: &str, tag: &str, turns: [[f64; 4]; 2]) -> PathBuf {
+    let mut text = String::new();
+    MultiGzDecoder::new(std::fs::File::open(real(&format!("{name}.rec.csv.gz"))).unwrap())
+        .read_to_string(&mut text)
+        .unwrap();
+    let id = |key: &str| {
+        text.lines()
+            .find_map(|l| l.strip_prefix(&format!("# {key}=")))
+            .unwrap()
+            .trim()
+            .to_owned()
+    };
+    let (hand, forearm) = (id("hand"), id("forearm"));
+    let [to_hand, to_forearm] = turns.map(rotation);
+    let mut out = String::new();
+    for line in text.lines() {
+        let fields: Vec<&str> = line.split(',').collect();
+        let r = if line.starts_with('#') || fields.len() < 12 {
+            None
+        } else if fields[1] == hand {
+            Some(&to_hand)
+        } else if fields[1] == forearm {
+            Some(&to_forearm)
+        } else {
+            None
+        };
+        let Some(r) = r else {
+            out.push_str(line);
+            out.push('\n');
+            continue;
+        };
+        let mut fields: Vec<String> = fields.iter().map(|f| f.to_string()).collect();
+        for start in [3, 6, 9] {
+            let v: Vec<f64> = (0..3).map(|k| fields[start + k].parse().unwrap()).collect();
+            for (k, row) in r.iter().enumerate() {
+                let value = row[0] * v[0] + row[1] * v[1] + row[2] * v[2];
+                fields[start + k] = (value.round().clamp(-32768.0, 32767.0) as i64).to_string();
+            }
+        }
+        out.push_str(&fields.join(","));
+        out.push('\n');
+    }
+    let path = temp_dir(&format!("turned-{name}-{tag}")).join(format!("{name}.rec.csv"));
+    std::fs::write(&path, out).unwrap();
+    path
+}
+
+/// Rotations the sensors are strapped on by (`[hand, forearm]`), drawn at
+/// random once and kept.
+const TURNS: [[[f64; 4]; 2]; 4] = [
+    [
+        [0.2142, 0.5094, 0.2049, -0.8079],
+        [0.7059, 0.3480, -0.4187, 0.4531],
+    ],
+    [
+        [0.0745, -0.2060, -0.1628, -0.9620],
+        [0.7853, 0.4992, -0.1420, 0.3376],
+    ],
+    [
+        [0.6100, -0.7639, 0.1250, -0.1697],
+        [-0.2161, -0.1030, -0.9646, -0.1108],
+    ],
+    [
+        [-0.3408, -0.0914, 0.8699, 0.3446],
+        [-0.9315, -0.0030, -0.3538, 0.0843],
+    ],
+];
+
+/// The robot's hinge with the sensors strapped on four other ways: the
+/// live form says it is a hinge whose sign is not known, and reads it
+/// within 1 deg (sign and offset aside), as the offline form does. Where
+/// its first seconds pinned the hand's axis to 2 to 6 deg only, it took
+/// the joint for a wrist at the contract's mounting: 4.7 to 44 deg off,
+/// twice with a confidence of 1 and no word of warning.
+#[test]
+fn the_live_form_reads_a_robot_hinge_strapped_on_any_way() {
+    let name = "openaxes-circle-150";
+    let truth = truth(name);
+    for (k, turns) in TURNS.iter().enumerate() {
+        let recording = turned(name, &k.to_string(), *turns);
+        for method in ["best", "best-streaming"] {
+            let (samples, _, stderr) =
+                angles_of(&recording, &format!("{name}-{k}-{method}"), method);
+            assert!(
+                stderr.contains("hinge only: deviation not measured")
+                    && stderr.contains("sign unknown"),
+                "turn {k}, {method}: {stderr}"
+            );
+            let rmse = score_either_sign(&samples, &truth, 0.0).rmse_offset_free_deg;
+            assert!(rmse <= 1.0, "turn {k}, {method}: {rmse:.2}");
+        }
+    }
 }

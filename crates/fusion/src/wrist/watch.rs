@@ -3,7 +3,10 @@
 //! once it finds a hinge the two-axis model cannot read (an axis away from
 //! the contract's mounting, or along gravity), the hinge's angle from then
 //! on. Until the first fit the model is not known and the stream says so
-//! ([`JointModel::Identifying`]).
+//! ([`JointModel::Identifying`]); so too while the fits pin an axis away
+//! from the contract's but not yet the hand's well enough to tell a hinge
+//! from a wrist (a robot's hinge, sensors strapped on anyhow, takes 10 to
+//! 30 s).
 
 use super::combine::ForearmAt;
 use super::hinge::{self, HeadingFilter, HingeAxes, HingeFit, HingeSample};
@@ -46,6 +49,9 @@ const STRIDE_S: f64 = 0.05;
 const WINDOW_S: f64 = 120.0;
 /// A fit is rerun this often, s.
 pub const REFIT_S: f64 = 30.0;
+/// While the model is not known, a fit that told nothing (the rates agree
+/// as a hinge's, the hand's axis not pinned) is rerun this soon, s.
+const RETRY_S: f64 = 5.0;
 /// A refit takes at most this many of the window's pairs, evenly spread.
 const REFIT_SAMPLES: usize = 400;
 /// The first fit waits for this many moving pairs (about 8 s of motion).
@@ -144,6 +150,7 @@ impl ModelWatch {
             Some(t) => time_s >= t,
         };
         if due {
+            let retry = self.model == JointModel::Identifying;
             self.next_fit_s = Some(time_s + REFIT_S);
             let stride = self.samples.len().div_ceil(REFIT_SAMPLES).max(1);
             let window: Vec<HingeSample> = self
@@ -158,6 +165,11 @@ impl ModelWatch {
                 Some(axes) => hinge::refit_axes(&window, axes),
             };
             self.last_axes = Some(fit.axes);
+            if retry && fit.inconclusive() && pinned_off_nominal(&fit) {
+                // Nothing told yet: try again after a little more motion.
+                self.next_fit_s = Some(time_s + RETRY_S);
+                return;
+            }
             self.decide(&fit, &window);
         }
     }
@@ -323,6 +335,13 @@ pub fn hinge_axes(fit: &HingeFit, start: &[HingeSample]) -> HingeAxes {
 pub fn near_nominal(fit: &HingeFit, axes: &HingeAxes) -> bool {
     axes.hand.y.abs() >= NOMINAL_COS
         && (!fit.forearm_identified() || axes.forearm.y.abs() >= NOMINAL_COS)
+}
+
+/// The motion pinned an axis more than 30 deg from the contract's flexion
+/// axis (y, either way): evidence against the contract's mounting.
+fn pinned_off_nominal(fit: &HingeFit) -> bool {
+    (fit.forearm_identified() && fit.axes.forearm.y.abs() < NOMINAL_COS)
+        || (fit.hand_identified() && fit.axes.hand.y.abs() < NOMINAL_COS)
 }
 
 /// The axes as the contract points them (+y in both sensors), for a

@@ -82,19 +82,20 @@ pub struct HingeFit {
     pub tilt_residual_deg: f64,
     /// RMS of the turn's rate about the axis, deg/s.
     pub joint_rate_dps: f64,
-    /// The motion pins each axis to within [`AXIS_ERROR_DEG`] ([forearm,
-    /// hand]); not where it does not show it (a segment that never turns
-    /// across the axis).
-    pub identified: [bool; 2],
+    /// How far across itself each axis ([forearm, hand]) may turn before
+    /// the cost rises more than noise could explain, deg: the motion's
+    /// uncertainty on it ([`pinned`]); infinite where the motion does not
+    /// show it (a segment that never turns across the axis).
+    pub axis_error_deg: [f64; 2],
     /// Samples fitted.
     pub samples: usize,
 }
 
 impl HingeFit {
-    /// The hand's axis is known to [`AXIS_ERROR_DEG`] (the forearm's may not
+    /// The hand's axis is known to [`HAND_AXIS_DEG`] (the forearm's may not
     /// be: a forearm that stays still does not show it, and needs not).
     pub fn hand_identified(&self) -> bool {
-        self.identified[1]
+        self.axis_error_deg[1] <= HAND_AXIS_DEG
     }
 
     /// The motion turns the joint about a second axis: the hand's axis
@@ -108,8 +109,20 @@ impl HingeFit {
                 > HINGE_NOISE_DPS.max(HINGE_RESIDUAL_FRACTION * self.joint_rate_dps)
     }
 
+    /// The rates across the axis agree as a hinge's would, but the motion
+    /// has not pinned the hand's axis (nor shown enough samples): it shows
+    /// neither a hinge nor a second axis yet.
+    pub fn inconclusive(&self) -> bool {
+        self.samples < MIN_SAMPLES
+            || !self.hand_identified()
+                && self.residual_dps
+                    <= HINGE_NOISE_DPS.max(HINGE_RESIDUAL_FRACTION * self.joint_rate_dps)
+    }
+
+    /// The forearm's axis is known to [`AXIS_ERROR_DEG`]: the motion shows
+    /// where it lies, not only its tilt.
     pub fn forearm_identified(&self) -> bool {
-        self.identified[0]
+        self.axis_error_deg[0] <= AXIS_ERROR_DEG
     }
 
     /// The motion is a hinge's: the hand's axis identified and the rates
@@ -124,8 +137,14 @@ impl HingeFit {
     }
 }
 
-/// How closely an identified axis is pinned, deg.
+/// How closely an identified axis is pinned, deg: the turn the likelihood
+/// test tries ([`pinned`]).
 pub const AXIS_ERROR_DEG: f64 = 2.0;
+/// How closely the hand's axis must be known to read a hinge by, deg. Its
+/// error tilts the heading filter's view of the axis, and reads the turn
+/// short by 1 - cos of it: 0.4 % at 5 deg. (The first seconds of a robot's
+/// hinge, sensors strapped on anyhow, pin it to 2 to 6 deg.)
+pub const HAND_AXIS_DEG: f64 = 5.0;
 /// A hinge's residual may reach this fraction of its rate about the axis
 /// (a two-axis wrist's second axis turns at a third of the first's or more).
 pub const HINGE_RESIDUAL_FRACTION: f64 = 0.12;
@@ -351,7 +370,7 @@ fn finish(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> HingeFit {
     let n = moving.len().max(1) as f64;
     let residual = libm::sqrt(normal.squared[0] / n);
     let tilt_residual = libm::sqrt(normal.squared[1] / normal.tilts.max(1) as f64);
-    let identified = pinned(&moving, j1, j2);
+    let axis_error_deg = pinned(&moving, j1, j2);
     let (sign, joint_rate) = relative_sign(&moving, j1, j2);
     let j2 = j2 * sign;
     HingeFit {
@@ -362,7 +381,7 @@ fn finish(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> HingeFit {
         residual_dps: residual / DEG,
         tilt_residual_deg: libm::asin(tilt_residual.min(1.0)) / DEG,
         joint_rate_dps: joint_rate / DEG,
-        identified,
+        axis_error_deg,
         samples: moving.len(),
     }
 }
@@ -439,14 +458,16 @@ fn weakest_direction(m: &[[f64; 4]; 4], which: usize) -> DVec2 {
 /// which it counts as level (10 deg from horizontal: sin² 10 deg).
 const LEVEL_TILT: f64 = 0.03;
 
-/// Whether the motion pins each axis ([forearm, hand]): a likelihood-ratio
-/// test on the cost's profile. The axis is turned by [`AXIS_ERROR_DEG`]
-/// each way across itself, the other axis free to follow; it is pinned
-/// when every such turn costs more than noise could explain. (The cost's
-/// curvature alone misleads here: a segment turning about the axis alone
-/// makes `|w x j|` grow with the square of the turn, so its first
-/// derivatives vanish at the solution.)
-fn pinned(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> [bool; 2] {
+/// How closely the motion pins each axis ([forearm, hand]), deg: a
+/// likelihood-ratio test on the cost's profile. The axis is turned by
+/// [`AXIS_ERROR_DEG`] each way across itself, the other axis free to
+/// follow; the least rise of the cost against what noise could explain
+/// (10 log-likelihood units) gives the turn at which the rise would reach
+/// it, the cost taken as quadratic in the turn. (The cost's curvature
+/// alone misleads here: a segment turning about the axis alone makes
+/// `|w x j|` grow with the square of the turn, so its first derivatives
+/// vanish at the solution.)
+fn pinned(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> [f64; 2] {
     let base = normal_equations(samples, j1, j2).cost;
     let n = samples.len().max(1) as f64;
     let normal = normal_equations(samples, j1, j2);
@@ -474,17 +495,27 @@ fn pinned(samples: &[HingeSample], j1: DVec3, j2: DVec3) -> [bool; 2] {
         [a, b, (a + b).normalize(), (a - b).normalize()]
             .into_iter()
             .flat_map(|t| [t, -t])
-            .all(|t| {
+            .map(|t| {
                 let turned = (axis + t * libm::tan(turn)).normalize();
                 let cost = if which == 0 {
                     descend(samples, turned, j2, 6, [false, true]).2
                 } else {
                     descend(samples, j1, turned, 6, [true, false]).2
                 };
-                cost > threshold
+                (cost - base) / (threshold - base)
             })
+            .fold(f64::INFINITY, f64::min)
     };
-    [pins(0), pins(1)]
+    // The rise at the turn, against the threshold's: the turn at which the
+    // rise reaches it scales as its square root.
+    let error_deg = |rise: f64| {
+        if rise > 0.0 {
+            AXIS_ERROR_DEG / libm::sqrt(rise)
+        } else {
+            f64::INFINITY
+        }
+    };
+    [error_deg(pins(0)), error_deg(pins(1))]
 }
 
 #[cfg(test)]
