@@ -269,3 +269,30 @@ fn the_live_form_reads_a_robot_hinge_strapped_on_any_way() {
         }
     }
 }
+
+/// The real roll shaft with the hand's frame turned 22 deg from the shaft
+/// and the still forearm's 74 deg (`TURNS[1]`): the hand's axis lies near
+/// the contract's, the forearm's the motion cannot show. Both forms read
+/// it as a hinge, within the targets (0.66 offline, 0.9 of the
+/// best peer's 0.73; twice that, or 1 deg, live). Read by the two-axis
+/// model at the contract's mounting, it was 1.19 offline and 1.75 live.
+#[test]
+fn a_shaft_near_the_contract_axis_in_the_hand_alone_is_read_as_a_hinge() {
+    let name = "song-roll_slow";
+    let truth = truth(name);
+    let recording = turned(name, "1", TURNS[1]);
+    let mut rmse = [0.0; 2];
+    for (k, method) in ["best", "best-streaming"].into_iter().enumerate() {
+        let (samples, _, stderr) = angles_of(&recording, &format!("{name}-1-{method}"), method);
+        assert!(
+            stderr.contains("hinge only: deviation not measured"),
+            "{method}: {stderr}"
+        );
+        rmse[k] = score_either_sign(&samples, &truth, 0.0).rmse_offset_free_deg;
+    }
+    let [offline, live] = rmse;
+    assert!(
+        offline <= 0.66 && live <= (2.0 * offline).max(1.0),
+        "offline {offline:.2}, live {live:.2}"
+    );
+}

@@ -172,8 +172,7 @@ impl WristStream {
             // Two axes turning, and no universal joint from the mounting
             // in use explains it: the mounting is not known, and a search
             // from every direction is wanted.
-            let two_axes = self.watch.model() == JointModel::Wrist
-                && !self.watch.caveats().deviation_not_measured;
+            let two_axes = self.watch.model() == JointModel::Wrist;
             let verdict = self.refit.as_ref().and_then(|r| r.mounting_fits());
             let wanted = two_axes && verdict == Some(false);
             if self.search_axes(&hand, &forearm, wanted, verdict == Some(true)) {
@@ -197,10 +196,7 @@ impl WristStream {
             }
             // The two-axis model gives no angle before the first axis fit's
             // verdict on the mounting, nor, where it does not fit, before
-            // a search's. A hinge the hinge fit found near the contract's
-            // mounting (read by the two-axis model) needs neither: that fit
-            // has judged the mounting already (on the real Song shafts at
-            // 9 s, the two-axis fit at 13.6 s).
+            // a search's. A hinge needs neither.
             let awaiting_axes = searching
                 || two_axes
                     && self

@@ -153,9 +153,7 @@ fn run_on_pairs(
             let (forward_pairs, backward_pairs) = passes.with_params(&rest_only).collect();
             return (hinge_series(&forward_pairs, &backward_pairs, &model), None);
         }
-        if !model.near_nominal {
-            return (hinge_series(&forward_pairs, &backward_pairs, &model), None);
-        }
+        return (hinge_series(&forward_pairs, &backward_pairs, &model), None);
     }
     let mut caveats = Caveats {
         deviation_not_measured: hinge.is_hinge(),
@@ -165,7 +163,7 @@ fn run_on_pairs(
         AxisSearch::None => None,
         AxisSearch::Nominal => {
             let nominal = refine_axes(&forward_pairs, params, Mounting::NOMINAL);
-            if nominal_fits(&nominal) || hinge.is_hinge() {
+            if nominal_fits(&nominal) {
                 Some(nominal)
             } else {
                 let any = search_axes(&forward_pairs, params);
