@@ -88,12 +88,24 @@ pub fn run(args: &Args) -> Result<()> {
 
 /// One warning line on standard error for a result the method could not
 /// stand behind in full (the exit status stays 0: the angles are written).
+/// A live form that never identified the joint wrote no angle at all, and
+/// says why.
 pub fn warn_caveats(path: &std::path::Path, series: &AngleSeries) {
-    let labels: Vec<&str> = series.caveats.iter().map(|c| c.label()).collect();
+    let never_identified =
+        !series.quality.is_empty() && series.quality.iter().all(|q| q.identifying);
+    let labels: Vec<&str> = never_identified
+        .then_some(NEVER_IDENTIFIED)
+        .into_iter()
+        .chain(series.caveats.iter().map(|c| c.label()))
+        .collect();
     if !labels.is_empty() {
         eprintln!("warning: {}: {}", path.display(), labels.join("; "));
     }
 }
+
+/// The warning for a live form's output with no angle anywhere.
+const NEVER_IDENTIFIED: &str =
+    "no angle: the joint was never identified (too little motion: flexion, then side to side)";
 
 /// `time_s,flexion_deg,deviation_deg`, ms resolution for time, 0.1 mdeg for
 /// angles (empty where not measured, or while the live form is still

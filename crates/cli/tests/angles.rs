@@ -330,3 +330,26 @@ fn out_of_memory_is_the_one_line_error() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The live form on sensors that never move writes no angle, and says so
+/// rather than leaving a column of empty cells unexplained.
+#[test]
+fn a_live_form_that_never_identified_the_joint_says_so() {
+    let dir = temp_dir("never-identified");
+    let recording = simulate("table-calibration", &dir);
+    let out = jointlab(&[
+        "angles",
+        recording.to_str().unwrap(),
+        "--method",
+        "best-streaming",
+    ]);
+    assert!(out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.starts_with("warning: ")
+            && stderr.contains("no angle: the joint was never identified"),
+        "{stderr}"
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(rows(&text).iter().all(|r| r[1].is_nan()));
+}
