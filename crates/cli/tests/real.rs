@@ -225,6 +225,8 @@ fn turned(name: &str, tag: &str, turns: [[f64; 4]; 2]) -> PathBuf {
 
 /// Rotations the sensors are strapped on by (`[hand, forearm]`), drawn at
 /// random once and kept.
+// Random draws' components, not pi/4 and its kin.
+#[allow(clippy::approx_constant)]
 const TURNS: [[[f64; 4]; 2]; 4] = [
     [
         [0.2142, 0.5094, 0.2049, -0.8079],

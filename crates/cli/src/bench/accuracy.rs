@@ -1,7 +1,9 @@
 //! `jointlab bench accuracy`: runs every method on the simulator's replicas
 //! of the thesis's chapter 6 experiments, the free-activity and misplacement
 //! scenarios, and the real recordings with an encoder gold standard (when
-//! the folder is present), and prints one table: method by scenario.
+//! the folder is present), and prints one table: method by scenario; then
+//! the real recordings' timing, the same recordings with each sensor
+//! turned ([`super::turned`]), and the hour-long session's drift.
 
 use super::peers;
 use super::timing::TimingTable;
@@ -235,6 +237,14 @@ pub fn run(args: &Args) -> Result<()> {
         }
     }
     timing.print();
+    let real: Vec<_> = trials
+        .iter()
+        .filter(|t| t.is_real())
+        .map(|t| (t.name.as_str(), &t.recording, t.truth.as_slice()))
+        .collect();
+    if !real.is_empty() {
+        super::turned::print_table(&real)?;
+    }
     session_drift(args.seed, &trials, &evidence)
 }
 

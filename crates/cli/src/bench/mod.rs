@@ -3,6 +3,7 @@
 pub mod accuracy;
 pub mod peers;
 mod timing;
+mod turned;
 
 #[derive(clap::Subcommand)]
 pub enum Bench {
