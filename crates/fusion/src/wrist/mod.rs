@@ -64,8 +64,12 @@ pub fn gyro_clip_dps(scale: &Scale) -> f64 {
 }
 
 /// The joint's axes fitted to a whole trial's motion (`jointlab calibrate
-/// axes`), from where `search` says; `None` when not searched or the trial
-/// is empty.
+/// axes`), from where `search` says: the offline form's own fit, or, where
+/// its angles follow the hinge model and fit none, the universal joint's
+/// fitted all the same; `None` when not searched or the trial is empty.
 pub fn fit_axes(input: &TwoSensorInput, search: AxisSearch) -> Option<AxisEstimate> {
-    run(input, &WristParams::default(), search, &Default::default()).1
+    let params = WristParams::default();
+    run(input, &params, search, &Default::default())
+        .1
+        .or_else(|| offline::universal_axes(input, &params, search))
 }

@@ -155,24 +155,10 @@ fn run_on_pairs(
         }
         return (hinge_series(&forward_pairs, &backward_pairs, &model), None);
     }
+    let (fit, fitted) = universal_fit(&forward_pairs, params, search);
     let mut caveats = Caveats {
         deviation_not_measured: hinge.is_hinge(),
-        ..Caveats::default()
-    };
-    let fit = match search {
-        AxisSearch::None => None,
-        AxisSearch::Nominal => {
-            let nominal = refine_axes(&forward_pairs, params, Mounting::NOMINAL);
-            if nominal_fits(&nominal) {
-                Some(nominal)
-            } else {
-                let any = search_axes(&forward_pairs, params);
-                caveats.sign_unknown = any.identified;
-                caveats.mounting_not_identified = !any.identified;
-                Some(if any.identified { any } else { nominal })
-            }
-        }
-        AxisSearch::Any => Some(search_axes(&forward_pairs, params)),
+        ..fitted
     };
     let mounting = fit
         .filter(|f| f.identified)
@@ -194,6 +180,50 @@ fn run_on_pairs(
     }
     series.caveats = caveats;
     (series, fit)
+}
+
+/// The universal joint's axes fitted to `forward_pairs` from where `search`
+/// says, and what that leaves unknown (a mounting found from every
+/// direction: its sign; none found: the mounting).
+fn universal_fit(
+    forward_pairs: &[(SensorEstimate, ForearmAt)],
+    params: &WristParams,
+    search: AxisSearch,
+) -> (Option<AxisEstimate>, Caveats) {
+    let mut caveats = Caveats::default();
+    let fit = match search {
+        AxisSearch::None => None,
+        AxisSearch::Nominal => {
+            let nominal = refine_axes(forward_pairs, params, Mounting::NOMINAL);
+            if nominal_fits(&nominal) {
+                Some(nominal)
+            } else {
+                let any = search_axes(forward_pairs, params);
+                caveats.sign_unknown = any.identified;
+                caveats.mounting_not_identified = !any.identified;
+                Some(if any.identified { any } else { nominal })
+            }
+        }
+        AxisSearch::Any => Some(search_axes(forward_pairs, params)),
+    };
+    (fit, caveats)
+}
+
+/// The universal joint's axes fitted to a whole trial from where `search`
+/// says, whatever joint model its angles follow (a hinge's included: the
+/// fit then says the motion shows no mounting); `None` when not searched
+/// or the trial is empty.
+pub(crate) fn universal_axes(
+    input: &TwoSensorInput,
+    params: &WristParams,
+    search: AxisSearch,
+) -> Option<AxisEstimate> {
+    if input.hand.is_empty() || input.forearm.is_empty() {
+        return None;
+    }
+    let calibrations = unit_evidence(input, params).map(|e| e.calibration());
+    let (forward_pairs, _) = Passes::new(input, params, &calibrations).collect();
+    universal_fit(&forward_pairs, params, search).0
 }
 
 /// The contract's mounting fits when the motion pinned axes near it, or,
