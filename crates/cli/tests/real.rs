@@ -9,6 +9,7 @@ use common::{jointlab, temp_dir};
 use flate2::read::MultiGzDecoder;
 use jointlab_fusion::AngleSample;
 use jointlab_score::{score, score_either_sign, TruthSample};
+use jointlab_sim::turn::TURNS;
 use std::io::Read;
 use std::path::PathBuf;
 
@@ -149,102 +150,20 @@ fn the_live_form_on_a_vertical_hinge_is_no_worse_than_vqf_alone() {
     );
 }
 
-/// A unit quaternion `[w, x, y, z]` as a rotation matrix.
-fn rotation(q: [f64; 4]) -> [[f64; 3]; 3] {
-    let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let [w, x, y, z] = q.map(|v| v / n);
-    [
-        [
-            1.0 - 2.0 * (y * y + z * z),
-            2.0 * (x * y - z * w),
-            2.0 * (x * z + y * w),
-        ],
-        [
-            2.0 * (x * y + z * w),
-            1.0 - 2.0 * (x * x + z * z),
-            2.0 * (y * z - x * w),
-        ],
-        [
-            2.0 * (x * z - y * w),
-            2.0 * (y * z + x * w),
-            1.0 - 2.0 * (x * x + y * y),
-        ],
-    ]
-}
-
 /// The real recording `name` as if each sensor had been strapped on turned
-/// by its rotation (`[hand, forearm]`, quaternions `[w, x, y, z]`): every
-/// reading's three axes turned, rounded back to counts. The path of the
-/// copy.
-fn turned(name: &str, tag: &str, turns: [[f64; 4]; 2]) -> PathBuf {
-    let mut text = String::new();
-    MultiGzDecoder::new(std::fs::File::open(real(&format!("{name}.rec.csv.gz"))).unwrap())
-        .read_to_string(&mut text)
-        .unwrap();
-    let id = |key: &str| {
-        text.lines()
-            .find_map(|l| l.strip_prefix(&format!("# {key}=")))
-            .unwrap()
-            .trim()
-            .to_owned()
-    };
-    let (hand, forearm) = (id("hand"), id("forearm"));
-    let [to_hand, to_forearm] = turns.map(rotation);
-    let mut out = String::new();
-    for line in text.lines() {
-        let fields: Vec<&str> = line.split(',').collect();
-        let r = if line.starts_with('#') || fields.len() < 12 {
-            None
-        } else if fields[1] == hand {
-            Some(&to_hand)
-        } else if fields[1] == forearm {
-            Some(&to_forearm)
-        } else {
-            None
-        };
-        let Some(r) = r else {
-            out.push_str(line);
-            out.push('\n');
-            continue;
-        };
-        let mut fields: Vec<String> = fields.iter().map(|f| f.to_string()).collect();
-        for start in [3, 6, 9] {
-            let v: Vec<f64> = (0..3).map(|k| fields[start + k].parse().unwrap()).collect();
-            for (k, row) in r.iter().enumerate() {
-                let value = row[0] * v[0] + row[1] * v[1] + row[2] * v[2];
-                fields[start + k] = (value.round().clamp(-32768.0, 32767.0) as i64).to_string();
-            }
-        }
-        out.push_str(&fields.join(","));
-        out.push('\n');
-    }
+/// by `turn` (`[hand, forearm]`, [`jointlab_sim::turn`]), written where the
+/// command line can read it. Its path.
+fn turned(name: &str, tag: &str, turn: [[f64; 4]; 2]) -> PathBuf {
+    let file = std::fs::File::open(real(&format!("{name}.rec.csv.gz"))).unwrap();
+    let recording =
+        jointlab_protocol::recording::read(std::io::BufReader::new(MultiGzDecoder::new(file)))
+            .unwrap();
+    let roles = jointlab_fusion::Roles::resolve(&recording, None, None).unwrap();
+    let turned = jointlab_sim::turn::turned(&recording, [roles.hand, roles.forearm], turn);
     let path = temp_dir(&format!("turned-{name}-{tag}")).join(format!("{name}.rec.csv"));
-    std::fs::write(&path, out).unwrap();
+    std::fs::write(&path, turned.to_csv()).unwrap();
     path
 }
-
-/// Rotations the sensors are strapped on by (`[hand, forearm]`), drawn at
-/// random once and kept.
-// Random draws' components, not pi/4 and its kin.
-#[allow(clippy::approx_constant)]
-const TURNS: [[[f64; 4]; 2]; 4] = [
-    [
-        [0.2142, 0.5094, 0.2049, -0.8079],
-        [0.7059, 0.3480, -0.4187, 0.4531],
-    ],
-    [
-        [0.0745, -0.2060, -0.1628, -0.9620],
-        [0.7853, 0.4992, -0.1420, 0.3376],
-    ],
-    [
-        [0.6100, -0.7639, 0.1250, -0.1697],
-        [-0.2161, -0.1030, -0.9646, -0.1108],
-    ],
-    [
-        [-0.3408, -0.0914, 0.8699, 0.3446],
-        [-0.9315, -0.0030, -0.3538, 0.0843],
-    ],
-];
 
 /// The robot's hinge with the sensors strapped on four other ways: the
 /// live form says it is a hinge whose sign is not known, and reads it

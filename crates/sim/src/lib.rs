@@ -30,6 +30,7 @@ mod rng;
 pub mod scenario;
 pub mod simulator;
 pub mod truth;
+pub mod turn;
 
 pub use scenario::{Scenario, SCENARIOS};
 pub use simulator::{Output, Simulator};
