@@ -217,3 +217,31 @@ fn a_shaft_near_the_contract_axis_in_the_hand_alone_is_read_as_a_hinge() {
         "offline {offline:.2}, live {live:.2}"
     );
 }
+
+/// `jointlab calibrate axes --any-mounting` on the robot's hinge: the
+/// motion turns one axis only, so no mounting can be told from another,
+/// and it says so (it failed with "no samples to fit" while the angles
+/// followed the hinge model).
+#[test]
+fn calibrating_the_axes_on_a_hinge_says_no_mounting_can_be_told() {
+    let recording = real("openaxes-circle-150.rec.csv.gz");
+    let out = jointlab(&[
+        "calibrate",
+        "axes",
+        recording.to_str().unwrap(),
+        "--any-mounting",
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout
+            .lines()
+            .last()
+            .is_some_and(|l| l.starts_with("not identified: ")),
+        "{stdout}"
+    );
+}
