@@ -59,6 +59,7 @@ const SCENARIOS: &[(&str, f64)] = &[
     ("free-wrist-poor-moving", 0.0),
     ("free-wrist-unknown-mounting", 0.0),
     ("hinge-any-mounting", 0.0),
+    ("deviation-only", 0.0),
     ("hinge-vertical", 0.0),
     ("pendulum-90hz", 0.0),
 ];

@@ -1,5 +1,6 @@
 //! One axis alone: flexion and extension with the sensors strapped on any
-//! way, a flexion axis along gravity, and a fast pendulum at 90 Hz.
+//! way, deviation alone, a flexion axis along gravity, and a fast pendulum
+//! at 90 Hz.
 
 use super::{
     any_orientation, at, boxed, flexion, forearm_pose, typical_sensors, wrist_mounts, Setup,
@@ -9,15 +10,20 @@ use crate::motion::{BodyPoses, Pose, Wobble};
 use crate::rng::SimRng;
 use glam::{DQuat, DVec3};
 
-/// Flexion and extension alone, as a clinician's first test: sums of
-/// sinusoids up to 60 deg, the whole arm moving about elbow and shoulder.
-fn flexion_only(rng: &mut SimRng) -> impl Fn(f64) -> BodyPoses + Send + Sync + 'static {
+/// One of the wrist's axes alone, as a clinician's first tests: the
+/// `joint` rotation of sums of sinusoids up to 60 deg times `scale`, the
+/// whole arm moving about elbow and shoulder.
+fn one_axis_only(
+    rng: &mut SimRng,
+    joint: fn(f64) -> DQuat,
+    scale: f64,
+) -> impl Fn(f64) -> BodyPoses + Send + Sync + 'static {
     let mut phase = || rng.uniform(0.0, std::f64::consts::TAU);
     let flex = Wobble {
         terms: vec![
-            (40.0, 0.29, phase()),
-            (15.0, 0.61, phase()),
-            (5.0, 1.3, phase()),
+            (40.0 * scale, 0.29, phase()),
+            (15.0 * scale, 0.61, phase()),
+            (5.0 * scale, 1.3, phase()),
         ],
     };
     let pitch = Wobble {
@@ -40,22 +46,42 @@ fn flexion_only(rng: &mut SimRng) -> impl Fn(f64) -> BodyPoses + Send + Sync + '
         BodyPoses {
             forearm,
             hand: Pose {
-                rotation: forearm.rotation * flexion(on * flex.at(t)),
+                rotation: forearm.rotation * joint(on * flex.at(t)),
                 position_m: forearm.position_m,
             },
         }
     }
 }
 
+/// Radial and ulnar deviation, deg: the hand about its own z.
+fn deviation(deg: f64) -> DQuat {
+    DQuat::from_rotation_z(deg.to_radians())
+}
+
 pub(super) fn hinge_any_mounting(seed: u64) -> Setup {
     let duration = 90.0;
     let mut rng = SimRng::new(seed, 2);
-    let poses = flexion_only(&mut rng);
+    let poses = one_axis_only(&mut rng, flexion, 1.0);
     let (mut hand, mut forearm) = wrist_mounts();
     hand.rotation = any_orientation(&mut rng);
     forearm.rotation = any_orientation(&mut rng);
     Setup {
         name: "hinge-any-mounting",
+        motion: boxed(duration, poses),
+        sensors: typical_sensors(seed, hand, forearm),
+        garbage_at_connect: true,
+    }
+}
+
+/// Radial and ulnar deviation alone (up to 30 deg), the sensors placed as
+/// the contract says: a hinge about the contract's deviation axis.
+pub(super) fn deviation_only(seed: u64) -> Setup {
+    let duration = 60.0;
+    let mut rng = SimRng::new(seed, 2);
+    let poses = one_axis_only(&mut rng, deviation, 0.5);
+    let (hand, forearm) = wrist_mounts();
+    Setup {
+        name: "deviation-only",
         motion: boxed(duration, poses),
         sensors: typical_sensors(seed, hand, forearm),
         garbage_at_connect: true,

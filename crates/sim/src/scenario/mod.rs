@@ -22,7 +22,7 @@ mod wrist;
 
 pub use calibration::six_faces;
 use calibration::{six_face, table_calibration};
-use hinge::{hinge_any_mounting, hinge_vertical, pendulum_90hz};
+use hinge::{deviation_only, hinge_any_mounting, hinge_vertical, pendulum_90hz};
 pub use rigs::PRECISE_ANGLES_DEG;
 use rigs::{butterfly, pan_tilt, precise, steppers_synchronized};
 use wrist::{fixed_angle, free_wrist, session_60min, FreeWrist};
@@ -76,6 +76,7 @@ pub static SCENARIOS: &[Scenario] = &[
     Scenario { name: "free-wrist-poor-moving", description: "free-wrist with poor units, misplaced sensors, and no still start", build: |seed| free_wrist(seed, FreeWrist::POOR_MOVING) },
     Scenario { name: "free-wrist-unknown-mounting", description: "free-wrist with each sensor strapped on in any orientation (for the automatic axis calibration)", build: |seed| free_wrist(seed, FreeWrist::UNKNOWN_MOUNTING) },
     Scenario { name: "hinge-any-mounting", description: "flexion and extension alone (a hinge), the arm moving too, each sensor strapped on in any orientation: the hinge model, its sign unknown", build: hinge_any_mounting },
+    Scenario { name: "deviation-only", description: "radial and ulnar deviation alone (up to 30 deg), the arm moving too, sensors placed as the contract says", build: deviation_only },
     Scenario { name: "hinge-vertical", description: "forearm thumb-up on a table, the wrist flexing in the horizontal plane: the flexion axis along gravity, where no heading is seen", build: hinge_vertical },
     Scenario { name: "pendulum-90hz", description: "a pendulum-like fast hinge (swings up to 370 deg/s), sampled at 90 Hz, sensors strapped on in any orientation", build: pendulum_90hz },
     Scenario { name: "table-calibration", description: "both sensors flat on a table for 20 s: the thesis's E_table for the units of this seed", build: table_calibration },
