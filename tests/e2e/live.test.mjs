@@ -101,6 +101,8 @@ test('a real robot hinge with the sensors strapped on anyhow: the live view sett
   const caveats = await page.getByTestId('live-caveats').textContent();
   assert.match(caveats, /sign unknown/i);
   assert.match(caveats, /deviation not measured/i);
+  // Its axis lies along both sensors' z, where the contract's placement puts deviation.
+  assert.match(caveats, /flexion or deviation: cannot tell/i);
   await screenshot(page, 'live-hinge');
   // "This is flexion", pressed while the robot holds the joint bent: the
   // sign is the user's now, the zero still unknown.
@@ -110,6 +112,7 @@ test('a real robot hinge with the sensors strapped on anyhow: the live view sett
   assert.match(await page.getByTestId('live-sign-message').textContent(), /^Flexion set/);
   await page.getByTestId('live-caveats').filter({ hasText: /zero unknown/i }).waitFor({ timeout: 2000 });
   assert.doesNotMatch(await page.getByTestId('live-caveats').textContent(), /sign unknown/i);
+  assert.match(await page.getByTestId('live-caveats').textContent(), /flexion or deviation/i);
   const after = parseFloat(await page.getByTestId('live-angle').textContent());
   assert.ok(after > 0 && Math.abs(after - Math.abs(before)) < 15, `flexed: ${before} then ${after}`);
   await page.close();

@@ -97,18 +97,21 @@ fn truth(name: &str) -> Vec<TruthSample> {
 
 /// The robot's hinge with the sensors in unknown orientations: found as a
 /// hinge, said so with the sign unknown, no deviation written, and within
-/// 1 deg (sign and offset aside; they read 0.96 and 0.71, the best open peer
-/// 0.52 and 0.48, the target is 0.6). Before the hinge model,
-/// `best` read 17 and 32 deg here with no word of warning.
+/// 1 deg (sign and offset aside; the best open peer reads 0.52 and 0.48,
+/// the target is 0.6). Its axis lies along both sensors' z, where
+/// the contract's placement puts deviation, so the angle may be either
+/// movement, and no sample is held better than low.
 #[test]
 fn a_robot_hinge_in_unknown_orientations_is_measured_and_its_sign_flagged() {
     for name in ["openaxes-circle-150", "openaxes-triangle-200"] {
-        let (samples, _, stderr) = angles(name);
+        let (samples, confidence, stderr) = angles(name);
         assert!(
             stderr.contains("hinge only: deviation not measured")
+                && stderr.contains("flexion or deviation: cannot tell")
                 && stderr.contains("sign unknown"),
             "{name}: {stderr}"
         );
+        assert!(confidence.iter().all(|c| *c < 0.5), "{name}");
         assert!(samples.iter().all(|s| s.deviation_deg.is_nan()), "{name}");
         let rmse = score_either_sign(&samples, &truth(name), 0.0).rmse_offset_free_deg;
         assert!(rmse <= 1.0, "{name}: {rmse:.2}");

@@ -85,6 +85,11 @@ pub enum Caveat {
     /// The joint turned about one axis only (a hinge model was fitted):
     /// deviation is not measured, and its column holds no number.
     DeviationNotMeasured,
+    /// The hinge's axis lies where the contract's mounting puts deviation's
+    /// (the hand's z): a deviation test at that mounting, or flexion at
+    /// another, and no motion tells which. The angle is in the flexion
+    /// column.
+    FlexionOrDeviation,
     /// The sensors are not mounted as the contract says: which way is
     /// flexion, and where zero lies, cannot come from the data.
     SignUnknown,
@@ -99,9 +104,10 @@ pub enum Caveat {
 }
 
 impl Caveat {
-    pub const ALL: [Caveat; 5] = [
+    pub const ALL: [Caveat; 6] = [
         Caveat::MountingNotIdentified,
         Caveat::DeviationNotMeasured,
+        Caveat::FlexionOrDeviation,
         Caveat::SignUnknown,
         Caveat::ZeroUnknown,
         Caveat::HeadingUnobservable,
@@ -112,6 +118,7 @@ impl Caveat {
         match self {
             Caveat::MountingNotIdentified => "mounting not identified",
             Caveat::DeviationNotMeasured => "hinge only: deviation not measured",
+            Caveat::FlexionOrDeviation => "flexion or deviation: cannot tell",
             Caveat::SignUnknown => "sign unknown",
             Caveat::ZeroUnknown => "zero unknown",
             Caveat::HeadingUnobservable => "heading unobservable",
@@ -123,6 +130,7 @@ impl Caveat {
         match self {
             Caveat::MountingNotIdentified => "mounting not identified: the sensors' placement could not be worked out from this motion, so the angles may be far off; record again with the sensors placed as shown, or move the wrist in both planes",
             Caveat::DeviationNotMeasured => "hinge only: deviation not measured: the wrist turned in one plane only, so only flexion and extension were measured",
+            Caveat::FlexionOrDeviation => "flexion or deviation: cannot tell: the wrist turned about the axis that is side-to-side deviation with the sensors placed as shown, so this is deviation, or flexion with the sensors placed another way, and no motion tells which; the angle is shown as flexion (record again with the sensors placed as shown to tell)",
             Caveat::SignUnknown => "sign unknown: the sensors are not placed as shown, so which way is flexion and where zero lies cannot be told; the range is right, its direction and zero are not known (zero is where the measurement began)",
             Caveat::ZeroUnknown => "zero unknown: the sensors sit turned from the placement shown, so where the wrist reads zero is not known; the range is right, the angles may be offset (a zero calibration sets it)",
             Caveat::HeadingUnobservable => "heading unobservable: the joint's axis was near vertical, where gravity cannot correct the sensors, so the angle drifts with time",
@@ -133,9 +141,12 @@ impl Caveat {
 /// What a method could not tell from a whole recording: a set of [`Caveat`]s.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+// A caveat a stored record predates reads as not said.
+#[cfg_attr(feature = "serde", serde(default))]
 pub struct Caveats {
     pub mounting_not_identified: bool,
     pub deviation_not_measured: bool,
+    pub flexion_or_deviation: bool,
     pub sign_unknown: bool,
     pub zero_unknown: bool,
     pub heading_unobservable: bool,
@@ -147,6 +158,7 @@ impl Caveats {
         match caveat {
             Caveat::MountingNotIdentified => self.mounting_not_identified,
             Caveat::DeviationNotMeasured => self.deviation_not_measured,
+            Caveat::FlexionOrDeviation => self.flexion_or_deviation,
             Caveat::SignUnknown => self.sign_unknown,
             Caveat::ZeroUnknown => self.zero_unknown,
             Caveat::HeadingUnobservable => self.heading_unobservable,
@@ -163,12 +175,15 @@ impl Caveats {
     }
 
     /// The highest confidence any sample may have under these caveats: an
-    /// unidentified mounting's angles may be far off; an unknown sign or
-    /// zero leaves the angle's changes right but the angle itself mirrored
-    /// or offset, so no sample counts as high.
+    /// unidentified mounting's angles may be far off; a hinge that may be
+    /// deviation may be another movement than its column says; an unknown
+    /// sign or zero leaves the angle's changes right but the angle itself
+    /// mirrored or offset, so no sample counts as high.
     pub fn confidence_cap(&self) -> f64 {
         if self.mounting_not_identified {
             UNIDENTIFIED_CONFIDENCE
+        } else if self.flexion_or_deviation {
+            FLEXION_OR_DEVIATION_CONFIDENCE
         } else if self.sign_unknown || self.zero_unknown {
             ZERO_UNKNOWN_CONFIDENCE
         } else {
@@ -180,6 +195,11 @@ impl Caveats {
 /// The highest confidence of any sample of a recording whose mounting
 /// could not be identified.
 pub const UNIDENTIFIED_CONFIDENCE: f64 = 0.3;
+
+/// The highest confidence of any sample of a hinge that may be deviation
+/// ([`Caveat::FlexionOrDeviation`]): under the bench's low band (0.5),
+/// since the number may be another movement than the one it is shown as.
+pub const FLEXION_OR_DEVIATION_CONFIDENCE: f64 = 0.4;
 
 /// The highest confidence of any sample whose zero or sign is not known
 /// ([`Caveat::ZeroUnknown`], [`Caveat::SignUnknown`]): the angle's changes

@@ -445,14 +445,19 @@ fn a_hinge_in_any_mounting_is_read_offline_and_live() {
     );
     let rmse = score_either_sign(&best.samples, &truth, 0.0).rmse_offset_free_deg;
     assert!(rmse <= 1.0, "offline {rmse:.2}");
-    // The sign unknown, no sample counts as high, offline or live.
-    assert!(best.quality.iter().all(|q| q.confidence <= 0.7));
+    // The sign unknown, no sample counts as high, offline or live (this
+    // seed's hand axis lies near the contract's deviation axis, which holds
+    // the confidence lower still).
+    let cap = best.caveats.confidence_cap();
+    assert!(cap <= 0.7);
+    assert!(best.quality.iter().all(|q| q.confidence <= cap));
     let live = Method::BestStreaming.run(&input, &RunOptions::default());
     assert!(live.caveats.sign_unknown, "{:?}", live.caveats);
-    assert!(live.quality.iter().all(|q| q.confidence <= 0.7));
-    // Once identified, the live form's samples stand as high as an unknown
-    // sign allows (above 0.6; while identifying, 0.3 at most).
-    let sure = confident(&live, 0.6);
+    assert_eq!(live.caveats.confidence_cap(), cap, "{:?}", live.caveats);
+    assert!(live.quality.iter().all(|q| q.confidence <= cap));
+    // Once identified, the live form's samples stand as high as the
+    // caveats allow (while identifying, 0.3 at most).
+    let sure = confident(&live, cap - 0.05);
     assert!(
         sure.len() * 2 > live.samples.len(),
         "{} of {}",
@@ -461,6 +466,30 @@ fn a_hinge_in_any_mounting_is_read_offline_and_live() {
     );
     let rmse = score_either_sign(&sure, &truth, 0.0).rmse_offset_free_deg;
     assert!(rmse <= 1.5, "live, confidence >= 0.6: {rmse:.2}");
+}
+
+/// Deviation alone, the sensors placed as the contract says: a hinge about
+/// the contract's deviation axis, which flexion at another mounting would
+/// make too. Both forms say they cannot tell which, and no sample of
+/// theirs counts as better than low (the angle in the flexion column is
+/// the deviation).
+#[test]
+fn deviation_alone_is_flagged_as_maybe_deviation_and_held_low() {
+    let out = simulate("deviation-only", |_| {});
+    let roles = Roles::resolve(&out.recording, None, None).unwrap();
+    let input = TwoSensorInput::from_recording(&out.recording, roles);
+    for method in [Method::Best, Method::BestStreaming] {
+        let series = method.run(&input, &RunOptions::default());
+        assert!(
+            series.caveats.deviation_not_measured && series.caveats.flexion_or_deviation,
+            "{method:?}: {:?}",
+            series.caveats
+        );
+        assert!(
+            series.quality.iter().all(|q| q.confidence < 0.5),
+            "{method:?}"
+        );
+    }
 }
 
 /// The flexion axis along gravity: the heading cannot be seen, and the

@@ -192,6 +192,7 @@ impl ModelWatch {
         let start = &window[..window.len().min(FOREARM_AXIS_SAMPLES)];
         let axes = hinge_axes(fit, start);
         let near_nominal = near_nominal(fit, &axes);
+        let flexion_or_deviation = near_deviation(fit, &axes);
         let axes = if near_nominal {
             contract_signs(axes)
         } else {
@@ -205,6 +206,7 @@ impl ModelWatch {
             > window.len();
         self.caveats = Caveats {
             deviation_not_measured: true,
+            flexion_or_deviation,
             sign_unknown: !near_nominal,
             heading_unobservable: vertical,
             ..Caveats::default()
@@ -293,6 +295,8 @@ impl ModelWatch {
 pub const NOMINAL_WITHIN_DEG: f64 = 30.0;
 /// Its cosine.
 const NOMINAL_COS: f64 = 0.866_025_403_784_438_6;
+/// The sine of [`NOMINAL_WITHIN_DEG`]: an axis within it of square to another.
+const SQUARE_SIN: f64 = 0.5;
 /// Within [`hinge::VERTICAL_DEG`] of vertical (20 deg).
 const VERTICAL_COS: f64 = 0.939_692_620_785_908_4;
 /// A refit within 5 deg of the axes followed keeps the hinge's state.
@@ -332,6 +336,17 @@ pub fn hinge_axes(fit: &HingeFit, start: &[HingeSample]) -> HingeAxes {
 pub fn near_nominal(fit: &HingeFit, axes: &HingeAxes) -> bool {
     axes.hand.y.abs() >= NOMINAL_COS
         && (!fit.forearm_identified() || axes.forearm.y.abs() >= NOMINAL_COS)
+}
+
+/// The hand's axis lies within 30 deg of the contract's deviation axis (z,
+/// either way), and the forearm's, as far as the motion showed it, within
+/// 30 deg of square to its flexion axis (the contract's deviation axis is
+/// the hand's z, and in the forearm it leans with the flexion held): a
+/// deviation test at the contract's mounting, or flexion at another. No
+/// motion tells which.
+pub fn near_deviation(fit: &HingeFit, axes: &HingeAxes) -> bool {
+    axes.hand.z.abs() >= NOMINAL_COS
+        && (!fit.forearm_identified() || axes.forearm.y.abs() <= SQUARE_SIN)
 }
 
 /// The motion pinned an axis more than 30 deg from the contract's flexion

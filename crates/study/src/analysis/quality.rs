@@ -42,6 +42,7 @@ impl FlagKind {
             FlagKind::ImuError => "imu-error",
             FlagKind::Caveat(Caveat::MountingNotIdentified) => "mounting",
             FlagKind::Caveat(Caveat::DeviationNotMeasured) => "hinge",
+            FlagKind::Caveat(Caveat::FlexionOrDeviation) => "plane",
             FlagKind::Caveat(Caveat::SignUnknown) => "sign",
             FlagKind::Caveat(Caveat::ZeroUnknown) => "zero",
             FlagKind::Caveat(Caveat::HeadingUnobservable) => "heading",

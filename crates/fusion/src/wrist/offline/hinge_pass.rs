@@ -61,6 +61,9 @@ pub(super) struct HingeModel {
     axes: HingeAxes,
     /// The axes lie near the contract's flexion axis ([`crate::wrist::watch::near_nominal`]).
     pub(super) near_nominal: bool,
+    /// The hand's axis lies near the contract's deviation axis
+    /// ([`crate::wrist::watch::near_deviation`]).
+    pub(super) near_deviation: bool,
     /// The axis is within [`hinge::VERTICAL_DEG`] of vertical most of the time.
     pub(super) vertical: bool,
 }
@@ -80,6 +83,7 @@ impl HingeModel {
             .collect();
         let HingeAxes { forearm, hand } = crate::wrist::watch::hinge_axes(fit, &start);
         let near_nominal = crate::wrist::watch::near_nominal(fit, &HingeAxes { forearm, hand });
+        let near_deviation = crate::wrist::watch::near_deviation(fit, &HingeAxes { forearm, hand });
         let HingeAxes { forearm, hand } = if near_nominal {
             crate::wrist::watch::contract_signs(HingeAxes { forearm, hand })
         } else {
@@ -95,6 +99,7 @@ impl HingeModel {
         Self {
             axes: HingeAxes { forearm, hand },
             near_nominal,
+            near_deviation,
             vertical,
         }
     }
@@ -142,6 +147,7 @@ pub(super) fn hinge_series(
     }
     series.caveats = Caveats {
         deviation_not_measured: true,
+        flexion_or_deviation: model.near_deviation,
         sign_unknown: !model.near_nominal,
         heading_unobservable: model.vertical,
         ..Caveats::default()
