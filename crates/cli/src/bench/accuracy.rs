@@ -349,7 +349,7 @@ fn print_row(name: &str, method: &str, s: &Scores) {
 /// The samples a method gives an angle for (not those of a live form still
 /// identifying the joint), and, when it withheld some, a label's note of
 /// how long.
-fn shown(series: AngleSeries) -> (AngleSeries, String) {
+pub(super) fn shown(series: AngleSeries) -> (AngleSeries, String) {
     if !series.quality.iter().any(|q| q.identifying) {
         return (series, String::new());
     }

@@ -8,6 +8,8 @@ use jointlab_protocol::recording::Recording;
 use jointlab_score::{score_either_sign, TruthSample};
 use jointlab_sim::turn::{turned, TURNS};
 
+use super::accuracy::shown;
+
 /// One line per recording, turn and method: the offset-free RMSE (sign
 /// aside: a turned mounting leaves it unknown), where the live form first
 /// gives an angle, and the caveats said.
@@ -24,7 +26,7 @@ pub fn print_table(trials: &[(&str, &Recording, &[TruthSample])]) -> anyhow::Res
             let turned = turned(recording, [roles.hand, roles.forearm], *turn);
             let input = TwoSensorInput::from_recording(&turned, roles);
             for method in [Method::Best, Method::BestStreaming] {
-                let series = method.run(&input, &RunOptions::default());
+                let (series, _) = shown(method.run(&input, &RunOptions::default()));
                 print_line(name, k + 1, method, &series, truth);
             }
         }
@@ -32,6 +34,7 @@ pub fn print_table(trials: &[(&str, &Recording, &[TruthSample])]) -> anyhow::Res
     Ok(())
 }
 
+/// `series`: the samples the method gave an angle for ([`shown`]).
 fn print_line(
     name: &str,
     turn: usize,
@@ -39,35 +42,28 @@ fn print_line(
     series: &AngleSeries,
     truth: &[TruthSample],
 ) {
-    let shown: Vec<usize> = (0..series.samples.len())
-        .filter(|&k| !series.quality.get(k).is_some_and(|q| q.identifying))
-        .collect();
     let caveats: Vec<&str> = series.caveats.iter().map(|c| c.label()).collect();
     let caveats = if caveats.is_empty() {
         "-".to_owned()
     } else {
         caveats.join("; ")
     };
-    if shown.is_empty() {
+    let Some(first) = series.samples.first() else {
         println!(
             "| {name} | {turn} | {} | no angle | - | - | {caveats} |",
             method.name()
         );
         return;
-    }
-    let samples: Vec<_> = shown.iter().map(|&k| series.samples[k]).collect();
-    let mut confidence: Vec<f64> = shown
-        .iter()
-        .filter_map(|&k| series.quality.get(k).map(|q| q.confidence))
-        .collect();
+    };
+    let mut confidence: Vec<f64> = series.quality.iter().map(|q| q.confidence).collect();
     confidence.sort_by(f64::total_cmp);
     let median = confidence
         .get(confidence.len() / 2)
         .map_or("-".to_owned(), |c| format!("{c:.2}"));
-    let rmse = score_either_sign(&samples, truth, 0.0).rmse_offset_free_deg;
+    let rmse = score_either_sign(&series.samples, truth, 0.0).rmse_offset_free_deg;
     println!(
         "| {name} | {turn} | {} | {rmse:.2} | {:.1} | {median} | {caveats} |",
         method.name(),
-        samples[0].time_s
+        first.time_s
     );
 }

@@ -1,10 +1,9 @@
 //! The joint model a live stream follows, chosen causally: the hinge fit
 //! ([`super::hinge`]) rerun every [`REFIT_S`] on the recent pairs, and,
-//! once it finds a hinge, the hinge's angle from then on (near the
-//! contract's mounting too: the two-axis model reads a hinge whose axis
-//! the still forearm does not show by the contract's, and the real pitch
-//! shaft with the hand's frame turned 22 deg and the forearm's 74 deg read
-//! 3.6 deg off, against 1.6 by the hinge). Until the first fit the model is not known and the stream says so
+//! once it finds a hinge, the hinge's angle from then on, near the
+//! contract's mounting too (the two-axis model would read a hinge whose
+//! axis the still forearm does not show by the contract's axes). Until the
+//! first fit the model is not known and the stream says so
 //! ([`JointModel::Identifying`]); so too while the fits pin an axis away
 //! from the contract's but not yet the hand's well enough to tell a hinge
 //! from a wrist (a robot's hinge, sensors strapped on anyhow, takes 10 to

@@ -140,10 +140,15 @@ impl HingeFit {
 /// How closely an identified axis is pinned, deg: the turn the likelihood
 /// test tries ([`pinned`]).
 pub const AXIS_ERROR_DEG: f64 = 2.0;
-/// How closely the hand's axis must be known to read a hinge by, deg. Its
-/// error tilts the heading filter's view of the axis, and reads the turn
-/// short by 1 - cos of it: 0.4 % at 5 deg. (The first seconds of a robot's
-/// hinge, sensors strapped on anyhow, pin it to 2 to 6 deg.)
+/// How closely the hand's axis must be known to read a hinge by, deg. The
+/// angle is the turn about the forearm's axis; the hand's enters through
+/// the heading filter, which compares the two axes in the earth frame: one
+/// off by an angle traces a cone of that half-angle about the true axis as
+/// the hinge turns, which the filter may take for a heading error of up to
+/// that much. Looser than the forearm's [`AXIS_ERROR_DEG`], since the first
+/// seconds of a robot's hinge, sensors strapped on anyhow, pin the hand's
+/// axis to 2 to 6 deg only (`jointlab bench accuracy`'s turned table reads
+/// them so).
 pub const HAND_AXIS_DEG: f64 = 5.0;
 /// A hinge's residual may reach this fraction of its rate about the axis
 /// (a two-axis wrist's second axis turns at a third of the first's or more).

@@ -137,11 +137,11 @@ fn run_on_pairs(
     let hinge = fit_hinge(&forward_pairs);
     if search != AxisSearch::None && hinge.is_hinge() {
         let model = HingeModel::of(&hinge, &forward_pairs);
-        if model.vertical {
-            // About a vertical axis the motion shows no heading, so no
-            // gyroscope bias along it either: what the estimators learnt of
-            // it in motion is noise (0.1 deg/s on the real yaw shaft, whose
-            // raw rates drift 0.02 deg/s). Their biases come from rest alone.
+        // About a vertical axis the motion shows no heading, so no
+        // gyroscope bias along it either: what the estimators learnt of it
+        // in motion is noise (0.1 deg/s on the real yaw shaft, whose raw
+        // rates drift 0.02 deg/s). Their biases then come from rest alone.
+        let (forward_pairs, backward_pairs) = if model.vertical {
             let rest_only = WristParams {
                 vqf: VqfParams {
                     motion_bias_est_enabled: false,
@@ -150,13 +150,17 @@ fn run_on_pairs(
                 ..*params
             };
             drop((forward_pairs, backward_pairs));
-            let (forward_pairs, backward_pairs) = passes.with_params(&rest_only).collect();
-            return (hinge_series(&forward_pairs, &backward_pairs, &model), None);
-        }
+            passes.with_params(&rest_only).collect()
+        } else {
+            (forward_pairs, backward_pairs)
+        };
         return (hinge_series(&forward_pairs, &backward_pairs, &model), None);
     }
     let (fit, fitted) = universal_fit(&forward_pairs, params, search);
     let mut caveats = Caveats {
+        // A hinge reaches here only where no axis fit was asked for
+        // (`AxisSearch::None`): the two-axis model's deviation is then not
+        // measured either.
         deviation_not_measured: hinge.is_hinge(),
         ..fitted
     };
