@@ -167,6 +167,32 @@ fn on_a_units_first_trial_the_streaming_form_stays_within_twice_the_offline_erro
     }
 }
 
+/// Poor units strapped on crooked: each refit moves the mounting a little,
+/// and with it a zero no motion shows. The live angles carry on across
+/// those moves, so that the range stays within twice the offline form's
+/// (offset aside, the target); where they jumped, 4.05 deg against
+/// the offline 1.90.
+#[test]
+fn a_refit_that_moves_an_unknown_zero_does_not_step_the_live_angle() {
+    let out = simulate("free-wrist-poor-moving", |_| {});
+    let offline = run(&out, Method::Best, 0.0).1.rmse_offset_free_deg;
+    let (series, _) = run(&out, Method::BestStreaming, 0.0);
+    assert!(series.caveats.zero_unknown, "{:?}", series.caveats);
+    // The angles it gave: none while it was still identifying the joint.
+    let shown: Vec<_> = series
+        .samples
+        .iter()
+        .zip(&series.quality)
+        .filter(|(_, q)| !q.identifying)
+        .map(|(s, _)| *s)
+        .collect();
+    let streaming = score(&shown, &truth_of(&out), 0.0).rmse_offset_free_deg;
+    assert!(
+        streaming <= 2.0 * offline,
+        "streaming {streaming:.2}, offline {offline:.2}"
+    );
+}
+
 /// Trials of one pair of units: the scenarios of one seed drawn with the
 /// same unit model, as a clinic's sensors are the same from trial to trial.
 const RIGS: [&str; 7] = [

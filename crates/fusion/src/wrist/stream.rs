@@ -46,6 +46,11 @@ pub struct WristStream {
     zero_unknown: bool,
     /// Adoptions running whose mounting leaves the zero unknown.
     turned_adoptions: u8,
+    /// Added to the two-axis model's angles, deg (flexion, deviation): where
+    /// a refit moves a mounting whose zero is not known to another such,
+    /// the angles carry on from where they were instead of jumping by the
+    /// change of a zero no motion shows.
+    carried_deg: (f64, f64),
     scratch: Vec<SensorEstimate>,
 }
 
@@ -75,6 +80,7 @@ impl WristStream {
             watch: ModelWatch::default(),
             zero_unknown: false,
             turned_adoptions: 0,
+            carried_deg: (0.0, 0.0),
             scratch: Vec::new(),
         }
     }
@@ -162,8 +168,9 @@ impl WristStream {
                 return;
             };
             self.waiting.pop_front();
-            let mut sample = self.combiner.combine(&hand, &forearm);
-            self.refit_axes(&hand, &forearm, &sample);
+            let raw = self.combiner.combine(&hand, &forearm);
+            let mut sample = self.carried(raw);
+            self.refit_axes(&hand, &forearm, &raw);
             self.watch.observe(&hand, &forearm);
             if self.watch.caveats().heading_unobservable {
                 self.hand.bias_from_rest_only();
@@ -177,7 +184,7 @@ impl WristStream {
             let wanted = two_axes && verdict == Some(false);
             if self.search_axes(&hand, &forearm, wanted, verdict == Some(true)) {
                 // This pair under the mounting found.
-                sample = self.combiner.combine(&hand, &forearm);
+                sample = self.combine_carried(&hand, &forearm);
             }
             let unfit =
                 two_axes && self.refit.as_ref().and_then(|r| r.mounting_fits()) == Some(false);
@@ -274,7 +281,22 @@ impl WristStream {
         self.combiner = Combiner::new(self.params, mounting).with_heading(heading_rad);
         self.refit = Some(AxisRefit::anchored(mounting));
         self.turned_adoptions = 0;
+        // A mounting from every direction: its own zero (and sign) from here.
+        self.carried_deg = (0.0, 0.0);
         true
+    }
+
+    /// The combiner's angles for this pair, with the carried offsets.
+    fn combine_carried(&mut self, hand: &SensorEstimate, forearm: &ForearmAt) -> WristSample {
+        let raw = self.combiner.combine(hand, forearm);
+        self.carried(raw)
+    }
+
+    /// `raw` with the carried offsets added.
+    fn carried(&self, mut raw: WristSample) -> WristSample {
+        raw.angle.flexion_deg += self.carried_deg.0;
+        raw.angle.deviation_deg += self.carried_deg.1;
+        raw
     }
 
     /// Offers a confident pair to the axis fit; adopts what it finds.
@@ -295,6 +317,15 @@ impl WristStream {
             heading_rad,
         };
         if let Some(mounting) = refit.observe(pair, self.combiner.mounting()) {
+            if !mounting.zero_known() && !self.combiner.mounting().zero_known() {
+                // The same pair under the new mounting: the change is the
+                // zero's, which neither mounting knows.
+                let mut probe = self.combiner.clone();
+                probe.set_mounting(mounting);
+                let moved = probe.combine(hand, forearm);
+                self.carried_deg.0 += sample.angle.flexion_deg - moved.angle.flexion_deg;
+                self.carried_deg.1 += sample.angle.deviation_deg - moved.angle.deviation_deg;
+            }
             self.combiner.set_mounting(mounting);
             self.turned_adoptions = if mounting.zero_known() {
                 0
