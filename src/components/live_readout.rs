@@ -68,7 +68,12 @@ pub fn LiveReadout() -> impl IntoView {
         let a = latest()?;
         Some(live_deviation(a.deviation_deg, model(), rec.side.get()))
     });
+    // A hinge about the contract's deviation axis may be either movement:
+    // the number is not named as flexion then.
     let flexion_name = Memo::new(move |_| match latest() {
+        Some(_) if lost().is_none() && !identifying() && caveats.get().flexion_or_deviation => {
+            "flexion or deviation: cannot tell"
+        }
         Some(a) if lost().is_none() && !identifying() => {
             if a.flexion_deg >= 0.0 {
                 "flexion"

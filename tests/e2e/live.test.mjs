@@ -103,6 +103,7 @@ test('a real robot hinge with the sensors strapped on anyhow: the live view sett
   assert.match(caveats, /deviation not measured/i);
   // Its axis lies along both sensors' z, where the contract's placement puts deviation.
   assert.match(caveats, /flexion or deviation: cannot tell/i);
+  assert.equal(await page.getByTestId('live-flexion-name').textContent(), 'flexion or deviation: cannot tell');
   await screenshot(page, 'live-hinge');
   // "This is flexion", pressed while the robot holds the joint bent: the
   // sign is the user's now, the zero still unknown.
