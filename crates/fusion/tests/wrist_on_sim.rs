@@ -170,8 +170,7 @@ fn on_a_units_first_trial_the_streaming_form_stays_within_twice_the_offline_erro
 /// Poor units strapped on crooked: each refit moves the mounting a little,
 /// and with it a zero no motion shows. The live angles carry on across
 /// those moves, so that the range stays within twice the offline form's
-/// (offset aside, the target); where they jumped, 4.05 deg against
-/// the offline 1.90.
+/// (offset aside, the target).
 #[test]
 fn a_refit_that_moves_an_unknown_zero_does_not_step_the_live_angle() {
     let out = simulate("free-wrist-poor-moving", |_| {});
