@@ -18,7 +18,8 @@
 //! | `combine` | a pair of sensor estimates to the output sample |
 //! | `axes` | the joint's axes from the motion itself (automatic axis calibration) |
 //! | `hinge` | a one-axis joint: its axis in each sensor from the gyroscopes and the axis's tilt, the heading from the axis, the angle about it |
-//! | `refit` | the same, causal: refitted as a live stream goes |
+//! | `hinge_mounting` | what a hinge's axes say against the contract's mounting: their signs, and the caveats they leave (both forms) |
+//! | `refit` | the joint's axes (`axes`) refitted as a live stream goes |
 //! | `search` | the axes from every direction, for a mounting not known at all, in steps a live stream can spread |
 //! | `stream` | the causal form (the live view's) |
 //! | `live_search` | the search from every direction, causal, for a stream whose mounting is not known at all |
@@ -30,6 +31,7 @@ mod combine;
 mod declip;
 mod heading;
 mod hinge;
+mod hinge_mounting;
 mod live_search;
 mod mounting;
 mod offline;

@@ -11,12 +11,13 @@
 
 use super::combine::ForearmAt;
 use super::hinge::{self, HeadingFilter, HingeAxes, HingeFit, HingeSample};
+use super::hinge_mounting::{pinned_off_nominal, HingeMounting, VERTICAL_COS};
 use super::sensor::SensorEstimate;
 use crate::angles::Unwrapper;
 use crate::output::Caveats;
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
-use glam::{DQuat, DVec3};
+use glam::DQuat;
 
 /// Which model the stream's angles come from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -189,27 +190,12 @@ impl ModelWatch {
             return;
         }
         let start = &window[..window.len().min(FOREARM_AXIS_SAMPLES)];
-        let axes = hinge_axes(fit, start);
-        let near_nominal = near_nominal(fit, &axes);
-        let flexion_or_deviation = near_deviation(fit, &axes);
-        let axes = if near_nominal {
-            contract_signs(axes)
-        } else {
-            axes
-        };
-        let vertical = window
-            .iter()
-            .filter(|s| (s.forearm * axes.forearm).z.abs() >= VERTICAL_COS)
-            .count()
-            * 2
-            > window.len();
-        self.caveats = Caveats {
-            deviation_not_measured: true,
-            flexion_or_deviation,
-            sign_unknown: !near_nominal,
-            heading_unobservable: vertical,
-            ..Caveats::default()
-        };
+        let HingeMounting {
+            axes,
+            near_nominal,
+            caveats,
+        } = HingeMounting::of(fit, start, window.iter().map(|s| s.forearm));
+        self.caveats = caveats;
         self.model = JointModel::Hinge;
         let same = self.hinge.as_ref().is_some_and(|h| {
             h.axes.forearm.dot(axes.forearm) > SAME_AXIS_COS
@@ -288,84 +274,8 @@ impl ModelWatch {
     }
 }
 
-/// How far from the contract's axes a joint's may lie and still be taken
-/// as mounted as the contract says, deg (a sensor strapped on a little
-/// crooked).
-pub const NOMINAL_WITHIN_DEG: f64 = 30.0;
-/// Its cosine.
-const NOMINAL_COS: f64 = 0.866_025_403_784_438_6;
-/// The sine of [`NOMINAL_WITHIN_DEG`]: an axis within it of square to another.
-const SQUARE_SIN: f64 = 0.5;
-/// Within [`hinge::VERTICAL_DEG`] of vertical (20 deg).
-const VERTICAL_COS: f64 = 0.939_692_620_785_908_4;
 /// A refit within 5 deg of the axes followed keeps the hinge's state.
 const SAME_AXIS_COS: f64 = 0.996_194_698_091_745_5;
-
-/// The fit's axes, pointed the contract's way (y) as a pair. A forearm
-/// that never turned across the axis does not show it: it is where the
-/// hand's lies in the forearm's frame over `start`'s poses, the two earth
-/// frames taken as one (a heading filter then follows any drift).
-pub fn hinge_axes(fit: &HingeFit, start: &[HingeSample]) -> HingeAxes {
-    let mut hand = fit.axes.hand;
-    let mut forearm = if fit.forearm_identified() {
-        fit.axes.forearm
-    } else {
-        let sum: DVec3 = start
-            .iter()
-            .map(|s| s.forearm.inverse() * (s.hand * hand))
-            .sum();
-        sum.try_normalize().unwrap_or(DVec3::Y)
-    };
-    // The axis the motion pinned decides the pair's direction.
-    let pinned = if fit.forearm_identified() {
-        forearm
-    } else {
-        hand
-    };
-    if pinned.y < 0.0 {
-        forearm = -forearm;
-        hand = -hand;
-    }
-    HingeAxes { forearm, hand }
-}
-
-/// Both axes lie within 30 deg of the contract's flexion axis (y, either
-/// way), as far as the motion showed them: a forearm axis it did not pin
-/// is no evidence.
-pub fn near_nominal(fit: &HingeFit, axes: &HingeAxes) -> bool {
-    axes.hand.y.abs() >= NOMINAL_COS
-        && (!fit.forearm_identified() || axes.forearm.y.abs() >= NOMINAL_COS)
-}
-
-/// The hand's axis lies within 30 deg of the contract's deviation axis (z,
-/// either way), and the forearm's, as far as the motion showed it, within
-/// 30 deg of square to its flexion axis (the contract's deviation axis is
-/// the hand's z, and in the forearm it leans with the flexion held): a
-/// deviation test at the contract's mounting, or flexion at another. No
-/// motion tells which.
-pub fn near_deviation(fit: &HingeFit, axes: &HingeAxes) -> bool {
-    axes.hand.z.abs() >= NOMINAL_COS
-        && (!fit.forearm_identified() || axes.forearm.y.abs() <= SQUARE_SIN)
-}
-
-/// The motion pinned an axis more than 30 deg from the contract's flexion
-/// axis (y, either way): evidence against the contract's mounting.
-fn pinned_off_nominal(fit: &HingeFit) -> bool {
-    (fit.forearm_identified() && fit.axes.forearm.y.abs() < NOMINAL_COS)
-        || (fit.hand_identified() && fit.axes.hand.y.abs() < NOMINAL_COS)
-}
-
-/// The axes as the contract points them (+y in both sensors), for a
-/// mounting near the contract's. Where the axis stays level the motion
-/// cannot tell the hand's sign from the forearm's (two segments turning
-/// together read as two turning against each other); the contract can.
-pub fn contract_signs(axes: HingeAxes) -> HingeAxes {
-    let up = |v: DVec3| if v.y < 0.0 { -v } else { v };
-    HingeAxes {
-        forearm: up(axes.forearm),
-        hand: up(axes.hand),
-    }
-}
 
 /// The first pairs whose poses set a forearm axis the motion did not show
 /// (5 s).

@@ -3,9 +3,10 @@
 
 use super::blend::blend;
 use crate::angles::wrap_180;
-use crate::output::{AngleSample, AngleSeries, Caveats, Quality, WristSample};
+use crate::output::{AngleSample, AngleSeries, Quality, WristSample};
 use crate::wrist::combine::ForearmAt;
-use crate::wrist::hinge::{self, HeadingFilter, HeadingStep, HingeAxes, HingeFit, HingeSample};
+use crate::wrist::hinge::{self, HeadingFilter, HeadingStep, HingeFit, HingeSample};
+use crate::wrist::hinge_mounting::{HingeMounting, VERTICAL_COS};
 use crate::wrist::sensor::SensorEstimate;
 use alloc::vec::Vec;
 use glam::DQuat;
@@ -56,17 +57,8 @@ impl HingeThinning {
     }
 }
 
-/// A hinge's axes made ready for its angle.
-pub(super) struct HingeModel {
-    axes: HingeAxes,
-    /// The axes lie near the contract's flexion axis ([`crate::wrist::watch::near_nominal`]).
-    pub(super) near_nominal: bool,
-    /// The hand's axis lies near the contract's deviation axis
-    /// ([`crate::wrist::watch::near_deviation`]).
-    pub(super) near_deviation: bool,
-    /// The axis is within [`hinge::VERTICAL_DEG`] of vertical most of the time.
-    pub(super) vertical: bool,
-}
+/// A hinge's axes made ready for its angle, from the whole trial.
+pub(super) struct HingeModel(HingeMounting);
 
 /// The first seconds whose poses set a forearm axis the motion did not
 /// show, s.
@@ -74,34 +66,22 @@ const FOREARM_AXIS_FROM_S: f64 = 5.0;
 
 impl HingeModel {
     pub(super) fn of(fit: &HingeFit, pairs: &[(SensorEstimate, ForearmAt)]) -> Self {
-        // The first seconds' poses set a forearm axis the motion did not show.
         let first_ms = pairs.first().map_or(0.0, |(h, _)| h.own_ms);
         let start: Vec<HingeSample> = pairs
             .iter()
             .take_while(|(h, _)| (h.own_ms - first_ms).abs() <= FOREARM_AXIS_FROM_S * 1000.0)
             .map(|(h, f)| HingeSample::of_pair(h, f))
             .collect();
-        let HingeAxes { forearm, hand } = crate::wrist::watch::hinge_axes(fit, &start);
-        let near_nominal = crate::wrist::watch::near_nominal(fit, &HingeAxes { forearm, hand });
-        let near_deviation = crate::wrist::watch::near_deviation(fit, &HingeAxes { forearm, hand });
-        let HingeAxes { forearm, hand } = if near_nominal {
-            crate::wrist::watch::contract_signs(HingeAxes { forearm, hand })
-        } else {
-            HingeAxes { forearm, hand }
-        };
-        let vertical_z = libm::cos(hinge::VERTICAL_DEG.to_radians());
-        let vertical = pairs
-            .iter()
-            .filter(|(_, f)| (f.orientation * forearm).z.abs() >= vertical_z)
-            .count()
-            * 2
-            > pairs.len();
-        Self {
-            axes: HingeAxes { forearm, hand },
-            near_nominal,
-            near_deviation,
-            vertical,
-        }
+        Self(HingeMounting::of(
+            fit,
+            &start,
+            pairs.iter().map(|(_, f)| f.orientation),
+        ))
+    }
+
+    /// The axis stands near vertical most of the trial: no heading is seen.
+    pub(super) fn vertical(&self) -> bool {
+        self.0.caveats.heading_unobservable
     }
 }
 
@@ -135,7 +115,7 @@ pub(super) fn hinge_series(
         }
     }
     let mut series = blend(&forward_pass.samples, &backward_pass);
-    if !model.near_nominal {
+    if !model.0.near_nominal {
         // Zero at the trial's start.
         let zero = series.samples.first().map_or(0.0, |s| s.flexion_deg);
         for s in &mut series.samples {
@@ -145,13 +125,7 @@ pub(super) fn hinge_series(
     for s in &mut series.samples {
         s.deviation_deg = 0.0;
     }
-    series.caveats = Caveats {
-        deviation_not_measured: true,
-        flexion_or_deviation: model.near_deviation,
-        sign_unknown: !model.near_nominal,
-        heading_unobservable: model.vertical,
-        ..Caveats::default()
-    };
+    series.caveats = model.0.caveats;
     let most = series.caveats.confidence_cap();
     for q in &mut series.quality {
         q.confidence = q.confidence.min(most);
@@ -176,7 +150,7 @@ fn hinge_pass(
     model: &HingeModel,
     reference: Option<DQuat>,
 ) -> HingePass {
-    let axes = model.axes;
+    let axes = model.0.axes;
     let mut filter = HeadingFilter::default();
     let mut last_ms = pairs.first().map_or(0.0, |(h, _)| h.own_ms);
     let mut steps: Vec<HeadingStep> = pairs
@@ -210,7 +184,7 @@ fn hinge_pass(
         }
     };
     let reference = reference.unwrap_or_else(|| {
-        if model.near_nominal {
+        if model.0.near_nominal {
             DQuat::IDENTITY
         } else {
             let span = pairs
@@ -228,7 +202,6 @@ fn hinge_pass(
                 .map_or(DQuat::IDENTITY, relative)
         }
     });
-    let vertical_z = libm::cos(hinge::VERTICAL_DEG.to_radians());
     let mut unwrap = crate::angles::Unwrapper::default();
     let samples = pairs
         .iter()
@@ -243,7 +216,7 @@ fn hinge_pass(
                     deviation_deg: 0.0,
                 },
                 quality: Quality {
-                    heading_unobserved: (f.orientation * axes.forearm).z.abs() >= vertical_z,
+                    heading_unobserved: (f.orientation * axes.forearm).z.abs() >= VERTICAL_COS,
                     ..Quality::of_pair(&h.quality, &f.quality)
                         .times_confidence(hinge::heading_confidence(variance_at(k)))
                 },

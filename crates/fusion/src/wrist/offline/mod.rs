@@ -32,12 +32,12 @@ mod passes;
 
 use super::axes::{AxisEstimate, AxisParams};
 use super::combine::{Combiner, ForearmAt};
+use super::hinge_mounting::NOMINAL_WITHIN_DEG;
 use super::mounting::Mounting;
 use super::search::{primed_heading, refine_axes, search_axes};
 use super::selfcal::{SelfCalibration, UnitEvidence};
 use super::sensor::SensorEstimate;
 use super::stream::WristStream;
-use super::watch::NOMINAL_WITHIN_DEG;
 use super::WristParams;
 use crate::input::{SensorSeries, TwoSensorInput};
 use crate::output::{AngleSeries, Caveats, WristSample};
@@ -141,7 +141,7 @@ fn run_on_pairs(
         // gyroscope bias along it either: what the estimators learnt of it
         // in motion is noise (0.1 deg/s on the real yaw shaft, whose raw
         // rates drift 0.02 deg/s). Their biases then come from rest alone.
-        let (forward_pairs, backward_pairs) = if model.vertical {
+        let (forward_pairs, backward_pairs) = if model.vertical() {
             let rest_only = WristParams {
                 vqf: VqfParams {
                     motion_bias_est_enabled: false,
