@@ -281,13 +281,11 @@ impl LiveSession {
                 [r.hand, r.forearm]
                     .map(|id| self.unit(id).map(|u| u.calibration).unwrap_or_default())
             });
-        // A unit with no history learns its gyroscope's scale as it goes.
-        let first = self.active_roles.map_or([true; 2], |r| {
-            [r.hand, r.forearm].map(|id| self.unit(id).is_none_or(|u| u.trials == 0))
-        });
+        // Each gyroscope's scale is learnt as the trial goes along the
+        // axes the unit's history has not shown.
         self.stream = new_stream(&self.scale)
             .with_calibrations(calibrations)
-            .learning_first_trials(first);
+            .learning_unseen_scales();
         self.latest = None;
         self.latest_quality = None;
         self.peaks = PeakHold::default();

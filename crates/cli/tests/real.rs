@@ -41,16 +41,28 @@ fn angles_of(
     tag: &str,
     method: &str,
 ) -> (Vec<AngleSample>, Vec<f64>, String) {
+    angles_with(recording, tag, method, &[])
+}
+
+/// The same with `extra` arguments.
+fn angles_with(
+    recording: &std::path::Path,
+    tag: &str,
+    method: &str,
+    extra: &[&str],
+) -> (Vec<AngleSample>, Vec<f64>, String) {
     let dir = temp_dir(&format!("real-{tag}"));
     let out_path = dir.join("angles.csv");
-    let out = jointlab(&[
+    let mut args = vec![
         "angles",
         recording.to_str().unwrap(),
         "--method",
         method,
         "-o",
         out_path.to_str().unwrap(),
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    let out = jointlab(&args);
     assert!(
         out.status.success(),
         "{}",
@@ -150,6 +162,67 @@ fn the_live_form_on_a_vertical_hinge_is_no_worse_than_vqf_alone() {
     assert!(
         live <= (2.0 * offline).max(1.0) && live <= 2.03,
         "live {live:.2}, offline {offline:.2}"
+    );
+}
+
+/// `name` read with `history` (other recordings of the same two units,
+/// copied into a folder of their own) as the units' history.
+fn angles_with_history(
+    name: &str,
+    method: &str,
+    history: &[&str],
+) -> (Vec<AngleSample>, Vec<f64>, String) {
+    let dir = temp_dir(&format!("real-history-of-{name}-{method}"));
+    for other in history {
+        let file = format!("{other}.rec.csv.gz");
+        std::fs::copy(real(&file), dir.join(&file)).unwrap();
+    }
+    let (samples, confidence, stderr) = angles_with(
+        &real(&format!("{name}.rec.csv.gz")),
+        &format!("{name}-{method}-history"),
+        method,
+        &["--history", dir.to_str().unwrap()],
+    );
+    assert!(
+        stderr.contains(&format!("sensor 11 from {} recording(s)", history.len())),
+        "{stderr}"
+    );
+    (samples, confidence, stderr)
+}
+
+/// The stepper shaft at medium speed, read with the slow trial of the same
+/// two units (the same axes) as their history: the slow trial shows the
+/// shaft sensor's gyroscope reading 2 % low along the shaft, which the
+/// medium trial, never slow enough for a gentle block, cannot show itself.
+/// Both forms then read within the target for this file (0.9 times
+/// the best peer's 1.59 deg: 1.43); alone they read 1.56 and 1.64.
+#[test]
+fn the_units_history_corrects_a_gyroscope_scale_the_trial_cannot_show() {
+    let name = "song-pitch_medium";
+    let truth = truth(name);
+    for method in ["best", "best-streaming"] {
+        let (samples, _, _) = angles_with_history(name, method, &["song-pitch_slow"]);
+        let rmse = score(&samples, &truth, 0.0).rmse_offset_free_deg;
+        assert!(rmse <= 1.43, "{method}: {rmse:.2}");
+    }
+}
+
+/// The other way round: the slow trial, with the medium one as the
+/// history. That history never showed the shaft sensor's gyroscope scale,
+/// so the live form learns it from this trial as it does on a first trial
+/// and reads as it does with no history (0.83 deg); had the history
+/// stopped the learning, it would read 1.60.
+#[test]
+fn a_history_that_never_showed_a_gyroscope_scale_leaves_it_to_be_learnt() {
+    let name = "song-pitch_slow";
+    let truth = truth(name);
+    let (alone, _, _) = angles_by(name, "best-streaming");
+    let alone = score(&alone, &truth, 0.0).rmse_offset_free_deg;
+    let (with, _, _) = angles_with_history(name, "best-streaming", &["song-pitch_medium"]);
+    let with = score(&with, &truth, 0.0).rmse_offset_free_deg;
+    assert!(
+        with <= alone + 0.05 && with <= 1.0,
+        "with the history {with:.2}, alone {alone:.2}"
     );
 }
 

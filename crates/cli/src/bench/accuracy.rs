@@ -71,15 +71,29 @@ struct Trial {
     min_plateau_s: f64,
     /// The thesis method's table calibration for these sensors, when known.
     table_offset_deg: Option<f64>,
-    /// The simulated units' error terms (the same for every scenario of a
-    /// seed and preset, as real sensors are from trial to trial).
-    units: Option<Vec<(SensorId, ImuUnit)>>,
+    /// Whose sensors these are: trials of the same units are each other's
+    /// history.
+    units: Units,
+}
+
+/// The two units a trial was recorded with.
+#[derive(Clone, Debug, PartialEq)]
+enum Units {
+    /// The simulator's, with their error terms (the same for every
+    /// scenario of a seed and preset, as real sensors are from trial to
+    /// trial).
+    Simulated(Vec<(SensorId, ImuUnit)>),
+    /// Real sensors, named by the `rig` and `axis` of the recording's
+    /// `NAME.json`: recordings that share both were made with the same two
+    /// units, their axes labelled alike (`../shared/data/real/README.md`).
+    /// A recording without a `rig` is a set of its own.
+    Real(String),
 }
 
 impl Trial {
-    /// A recording of real sensors (the simulated ones know their units).
+    /// A recording of real sensors.
     fn is_real(&self) -> bool {
-        self.units.is_none()
+        matches!(self.units, Units::Real(_))
     }
 }
 
@@ -114,7 +128,7 @@ pub fn run(args: &Args) -> Result<()> {
             truth,
             min_plateau_s,
             table_offset_deg: Some(table_offset_deg),
-            units: Some(units),
+            units: Units::Simulated(units),
         });
     }
     trials.extend(real_trials(&args.real)?);
@@ -186,7 +200,7 @@ pub fn run(args: &Args) -> Result<()> {
                 }
             }
         }
-        let history = history_of(&trials, &evidence, trial.units.as_ref(), Some(k));
+        let history = history_of(&trials, &evidence, &trial.units, Some(k));
         if history[0].trials > 0 {
             for method in [Method::Best, Method::BestStreaming, Method::BestAnyMounting] {
                 let options = RunOptions {
@@ -205,10 +219,11 @@ pub fn run(args: &Args) -> Result<()> {
                 } else {
                     ""
                 };
+                let others = history[0].trials;
                 let label = format!(
-                    "{} (units' history: {} other trials){aside}{identifying}",
+                    "{} (units' history: {others} other trial{}){aside}{identifying}",
                     method.name(),
-                    history[0].trials
+                    if others == 1 { "" } else { "s" }
                 );
                 print_row(&trial.name, &label, &s);
                 println!("{}", by_confidence(&series, &trial.truth, sign_free));
@@ -237,6 +252,8 @@ pub fn run(args: &Args) -> Result<()> {
             }
         }
     }
+    println!();
+    println!("Units' history: each trial read with what the other trials of the same two units show of their errors (the trial itself left out). The simulator's units are those of the seed; real recordings share units where their `NAME.json` names the same `rig` and `axis` (the same sensors, their axes labelled alike){}.", shared_real_units(&trials));
     timing.print();
     let real: Vec<_> = trials
         .iter()
@@ -255,15 +272,12 @@ pub fn run(args: &Args) -> Result<()> {
 fn history_of(
     trials: &[Trial],
     evidence: &[[UnitEvidence; 2]],
-    units: Option<&Vec<(SensorId, ImuUnit)>>,
+    units: &Units,
     except: Option<usize>,
 ) -> [UnitEvidence; 2] {
     let mut history: [UnitEvidence; 2] = Default::default();
-    let Some(units) = units else {
-        return history;
-    };
     for (j, (other, their)) in trials.iter().zip(evidence).enumerate() {
-        if Some(j) != except && other.units.as_ref() == Some(units) {
+        if Some(j) != except && other.units == *units {
             for (h, e) in history.iter_mut().zip(their) {
                 h.merge(e);
             }
@@ -295,7 +309,7 @@ fn session_drift(seed: u64, trials: &[Trial], evidence: &[[UnitEvidence; 2]]) ->
     let roles = Roles::resolve(&out.recording, None, None)
         .map_err(|e| anyhow::anyhow!("session-60min: {e}"))?;
     let input = TwoSensorInput::from_recording(&out.recording, roles);
-    let history = history_of(trials, evidence, Some(&units), None);
+    let history = history_of(trials, evidence, &Units::Simulated(units), None);
     println!();
     println!("| session-60min | method | RMSE first 10 min | RMSE last 10 min | last / first |");
     println!("| --- | --- | ---: | ---: | ---: |");
@@ -443,16 +457,56 @@ fn real_trials(dir: &Path) -> Result<Vec<Trial>> {
         .read_to_string(&mut text)
         .with_context(|| format!("{}: cannot read", truth_path.display()))?;
         let truth = parse_truth(&text).with_context(|| truth_path.display().to_string())?;
+        let units = real_units(&dir.join(format!("{name}.json")), &name)?;
         trials.push(Trial {
             name: format!("real {name}"),
             recording,
             truth,
             min_plateau_s: 0.0,
             table_offset_deg: None,
-            units: None,
+            units,
         });
     }
     Ok(trials)
+}
+
+/// The real recordings that share their units, as `: a and b; c and d`
+/// (empty when none do).
+fn shared_real_units(trials: &[Trial]) -> String {
+    let mut groups: Vec<(&Units, Vec<&str>)> = Vec::new();
+    for t in trials.iter().filter(|t| t.is_real()) {
+        let name = t.name.trim_start_matches("real ");
+        match groups.iter_mut().find(|(u, _)| **u == t.units) {
+            Some((_, names)) => names.push(name),
+            None => groups.push((&t.units, vec![name])),
+        }
+    }
+    let shared: Vec<String> = groups
+        .into_iter()
+        .filter(|(_, names)| names.len() > 1)
+        .map(|(_, names)| names.join(" and "))
+        .collect();
+    if shared.is_empty() {
+        String::new()
+    } else {
+        format!(": {}", shared.join("; "))
+    }
+}
+
+/// The units of the real recording `name`, from its description at `path`
+/// ([`Units::Real`]).
+fn real_units(path: &Path, name: &str) -> Result<Units> {
+    let own = || Units::Real(name.to_owned());
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return Ok(own());
+    };
+    let described: serde_json::Value =
+        serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))?;
+    let field = |key: &str| described.get(key).and_then(|v| v.as_str()).unwrap_or("");
+    Ok(match field("rig") {
+        "" => own(),
+        rig => Units::Real(format!("{rig}; axis {}", field("axis"))),
+    })
 }
 
 /// `time_s,flexion_deg,deviation_deg` lines after a header.

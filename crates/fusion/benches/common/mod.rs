@@ -22,7 +22,7 @@ pub fn offline(input: &TwoSensorInput) -> AngleSeries {
 /// gyroscope's scale learnt as it goes); returns the outputs' count.
 pub fn streaming(input: &TwoSensorInput, times_s: &[f64]) -> usize {
     let mut stream = WristStream::new(WristParams::default(), wrist::gyro_clip_dps(&input.scale))
-        .learning_first_trials([true; 2]);
+        .learning_unseen_scales();
     let mut outputs = 0;
     let mut count = |_| outputs += 1;
     for (k, &time_s) in times_s.iter().enumerate() {

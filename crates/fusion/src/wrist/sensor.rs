@@ -88,7 +88,7 @@ pub struct SensorTracker {
     /// clipped peaks are rebuilt, which works on the raw full scale).
     calibration: SelfCalibration,
     /// The gyroscope's scale learnt from the trial as it goes (the
-    /// streaming form).
+    /// streaming form), along the axes `calibration` has not shown.
     learner: Option<alloc::boxed::Box<Learner>>,
 }
 
@@ -265,7 +265,9 @@ impl SensorTracker {
         if let Some(learner) = self.learner.as_mut() {
             let bias_dps = vqf.bias_estimate().0 / DEG;
             if let Some(scale) = learner.push(s.own_ms / 1000.0, s.accel_g, s.gyro_dps, bias_dps) {
-                self.calibration.gyro_scale = scale;
+                // An axis the unit's history showed keeps its scale.
+                let c = &mut self.calibration;
+                c.gyro_scale = DVec3::select(c.gyro_scale_seen, c.gyro_scale, scale);
             }
         }
         let gyr = DVec3::from_array(self.calibration.gyro_dps(s.gyro_dps)) * DEG;

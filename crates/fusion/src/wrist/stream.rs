@@ -95,19 +95,17 @@ impl WristStream {
         self
     }
 
-    /// Learns the gyroscope scale of each unit on its first trial
-    /// ([hand, forearm]: `true` where the unit has no history) from the
-    /// trial as it goes (the self-calibration's learner). A unit with a
-    /// history keeps the calibration it gives: a fit from this trial's
-    /// first blocks would only move it (on the simulated units' steppers
-    /// trials, merging the two read up to 15 % worse).
-    pub fn learning_first_trials(mut self, first: [bool; 2]) -> Self {
-        if first[0] {
-            self.hand = self.hand.learning();
-        }
-        if first[1] {
-            self.forearm = self.forearm.learning();
-        }
+    /// Learns each unit's gyroscope scale from the trial as it goes (the
+    /// self-calibration's learner), along the axes its history
+    /// ([`Self::with_calibrations`]) has not shown: all three on a unit's
+    /// first trial. An axis the history showed keeps its scale: a fit from
+    /// this trial's first blocks would only move it (on the simulated
+    /// units' steppers trials, merging the two read up to 15 % worse). A
+    /// history that never showed an axis (a shaft turning too fast for any
+    /// gentle block) leaves it to this trial, as a first trial would.
+    pub fn learning_unseen_scales(mut self) -> Self {
+        self.hand = self.hand.learning();
+        self.forearm = self.forearm.learning();
         self
     }
 

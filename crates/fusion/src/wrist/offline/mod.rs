@@ -66,9 +66,10 @@ pub enum AxisSearch {
 /// corrected from the start by what earlier trials of the same unit showed
 /// of its errors ([hand, forearm], [`unit_evidence`]; empty evidence
 /// corrects nothing); the caveats are those of the model it ended on. It
-/// fits nothing itself: a fit from the poses seen so far needs 15 to 30 s
-/// before it corrects more than it tilts, and on a trial of a few minutes
-/// that start decides the error.
+/// fits no accelerometer itself: a fit from the poses seen so far needs 15
+/// to 30 s before it corrects more than it tilts, and on a trial of a few
+/// minutes that start decides the error. Each gyroscope's scale it learns
+/// as it goes, along the axes the history has not shown.
 pub(crate) fn run_streaming(
     input: &TwoSensorInput,
     params: &WristParams,
@@ -81,7 +82,7 @@ pub(crate) fn run_streaming(
     let calibrations = [&history[0], &history[1]].map(|h| h.calibration());
     let mut stream = WristStream::new(*params, super::gyro_clip_dps(&input.scale))
         .with_calibrations(calibrations)
-        .learning_first_trials(history.each_ref().map(|h| h.trials == 0));
+        .learning_unseen_scales();
     let times: Vec<f64> = input.hand_time_s().collect();
     let mut out = Vec::with_capacity(hand.len());
     for (is_hand, k) in merged_order(hand, forearm) {

@@ -20,9 +20,9 @@
 //! to 30 s of a trial's poses before it corrects more than it tilts, and
 //! on trials of a few minutes that start decides its error. The streaming
 //! form starts from the unit's history instead, the evidence of its
-//! earlier trials ([`super::WristStream::with_calibrations`]); on a unit's
-//! first trial it learns the gyroscope's scale as the trial goes
-//! ([`Learner`]).
+//! earlier trials ([`super::WristStream::with_calibrations`]), and learns
+//! the gyroscope's scale as the trial goes ([`Learner`]) along the axes
+//! that history has not shown: all three on a unit's first trial.
 
 pub mod accel_fit;
 pub mod blocks;
@@ -32,7 +32,7 @@ use crate::input::SensorSeries;
 use accel_fit::{AccelFit, PoseCells};
 use alloc::vec::Vec;
 use blocks::{Block, Blocker};
-use glam::DVec3;
+use glam::{BVec3, DVec3};
 use gyro_fit::{GyroFit, ScaleEvidence};
 
 /// A gyroscope scale error is applied once its posterior standard
@@ -71,8 +71,11 @@ fn slow_rate_dps(blocks: &[Block]) -> f64 {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SelfCalibration {
     pub accel: AccelFit,
-    /// Each gyroscope axis reads `1 + gyro_scale` times the true rate.
+    /// Each gyroscope axis reads `1 + gyro_scale` times the true rate
+    /// (zero along an axis the evidence has not shown).
     pub gyro_scale: DVec3,
+    /// The axes whose scale the evidence showed well enough to apply.
+    pub gyro_scale_seen: BVec3,
 }
 
 impl SelfCalibration {
@@ -166,11 +169,12 @@ impl UnitEvidence {
         SelfCalibration {
             accel: AccelFit::of_poses(&self.poses.poses()),
             gyro_scale: DVec3::select(seen, scale, DVec3::ZERO),
+            gyro_scale_seen: seen,
         }
     }
 }
 
-/// A unit's evidence learnt from its first trial as it streams in: the
+/// A unit's evidence learnt from a trial as it streams in: the
 /// gyroscope's scale error is applied once the evidence shows it well
 /// enough ([`UnitEvidence::calibration`]), refitted every
 /// [`Learner::REFIT_BLOCKS`] blocks from all the trial's blocks so far.
