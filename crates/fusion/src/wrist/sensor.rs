@@ -262,7 +262,9 @@ impl SensorTracker {
             .last_trouble_ms
             .map_or(f64::INFINITY, |ms| (s.own_ms - ms) / 1000.0);
         let vqf = self.vqf.as_mut().expect("started");
-        if let Some(learner) = self.learner.as_mut() {
+        // Nothing to learn where the unit's history showed every axis.
+        let unseen = !self.calibration.gyro_scale_seen.all();
+        if let Some(learner) = self.learner.as_mut().filter(|_| unseen) {
             let bias_dps = vqf.bias_estimate().0 / DEG;
             if let Some(scale) = learner.push(s.own_ms / 1000.0, s.accel_g, s.gyro_dps, bias_dps) {
                 // An axis the unit's history showed keeps its scale.

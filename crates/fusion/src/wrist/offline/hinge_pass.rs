@@ -57,32 +57,22 @@ impl HingeThinning {
     }
 }
 
-/// A hinge's axes made ready for its angle, from the whole trial.
-pub(super) struct HingeModel(HingeMounting);
-
 /// The first seconds whose poses set a forearm axis the motion did not
 /// show, s.
 const FOREARM_AXIS_FROM_S: f64 = 5.0;
 
-impl HingeModel {
-    pub(super) fn of(fit: &HingeFit, pairs: &[(SensorEstimate, ForearmAt)]) -> Self {
-        let first_ms = pairs.first().map_or(0.0, |(h, _)| h.own_ms);
-        let start: Vec<HingeSample> = pairs
-            .iter()
-            .take_while(|(h, _)| (h.own_ms - first_ms).abs() <= FOREARM_AXIS_FROM_S * 1000.0)
-            .map(|(h, f)| HingeSample::of_pair(h, f))
-            .collect();
-        Self(HingeMounting::of(
-            fit,
-            &start,
-            pairs.iter().map(|(_, f)| f.orientation),
-        ))
-    }
-
-    /// The axis stands near vertical most of the trial: no heading is seen.
-    pub(super) fn vertical(&self) -> bool {
-        self.0.caveats.heading_unobservable
-    }
+/// A hinge's axes made ready for its angle, from the whole trial's pairs.
+pub(super) fn hinge_mounting(
+    fit: &HingeFit,
+    pairs: &[(SensorEstimate, ForearmAt)],
+) -> HingeMounting {
+    let first_ms = pairs.first().map_or(0.0, |(h, _)| h.own_ms);
+    let start: Vec<HingeSample> = pairs
+        .iter()
+        .take_while(|(h, _)| (h.own_ms - first_ms).abs() <= FOREARM_AXIS_FROM_S * 1000.0)
+        .map(|(h, f)| HingeSample::of_pair(h, f))
+        .collect();
+    HingeMounting::of(fit, &start, pairs.iter().map(|(_, f)| f.orientation))
 }
 
 /// The hinge's angle at every hand sample: each pass's own, blended by
@@ -90,7 +80,7 @@ impl HingeModel {
 pub(super) fn hinge_series(
     forward: &[(SensorEstimate, ForearmAt)],
     backward: &[(SensorEstimate, ForearmAt)],
-    model: &HingeModel,
+    model: &HingeMounting,
 ) -> AngleSeries {
     let forward_pass = hinge_pass(forward, model, None);
     let reference = forward_pass.reference;
@@ -115,7 +105,7 @@ pub(super) fn hinge_series(
         }
     }
     let mut series = blend(&forward_pass.samples, &backward_pass);
-    if !model.0.near_nominal {
+    if !model.near_nominal {
         // Zero at the trial's start.
         let zero = series.samples.first().map_or(0.0, |s| s.flexion_deg);
         for s in &mut series.samples {
@@ -125,7 +115,7 @@ pub(super) fn hinge_series(
     for s in &mut series.samples {
         s.deviation_deg = 0.0;
     }
-    series.caveats = model.0.caveats;
+    series.caveats = model.caveats;
     let most = series.caveats.confidence_cap();
     for q in &mut series.quality {
         q.confidence = q.confidence.min(most);
@@ -147,10 +137,10 @@ struct HingePass {
 /// pair near the start, or the one given).
 fn hinge_pass(
     pairs: &[(SensorEstimate, ForearmAt)],
-    model: &HingeModel,
+    model: &HingeMounting,
     reference: Option<DQuat>,
 ) -> HingePass {
-    let axes = model.0.axes;
+    let axes = model.axes;
     let mut filter = HeadingFilter::default();
     let mut last_ms = pairs.first().map_or(0.0, |(h, _)| h.own_ms);
     let mut steps: Vec<HeadingStep> = pairs
@@ -184,7 +174,7 @@ fn hinge_pass(
         }
     };
     let reference = reference.unwrap_or_else(|| {
-        if model.0.near_nominal {
+        if model.near_nominal {
             DQuat::IDENTITY
         } else {
             let span = pairs

@@ -45,7 +45,7 @@ use crate::vqf::VqfParams;
 use alloc::vec::Vec;
 use blend::blend;
 use glam::DVec3;
-use hinge_pass::{fit_hinge, hinge_series, HingeModel};
+use hinge_pass::{fit_hinge, hinge_mounting, hinge_series};
 use lean::{lean, lean_plan};
 use passes::{end_biases, Passes};
 
@@ -137,12 +137,12 @@ fn run_on_pairs(
     let (forward_pairs, backward_pairs) = passes.collect();
     let hinge = fit_hinge(&forward_pairs);
     if search != AxisSearch::None && hinge.is_hinge() {
-        let model = HingeModel::of(&hinge, &forward_pairs);
+        let model = hinge_mounting(&hinge, &forward_pairs);
         // About a vertical axis the motion shows no heading, so no
         // gyroscope bias along it either: what the estimators learnt of it
         // in motion is noise (0.1 deg/s on the real yaw shaft, whose raw
         // rates drift 0.02 deg/s). Their biases then come from rest alone.
-        let (forward_pairs, backward_pairs) = if model.vertical() {
+        let (forward_pairs, backward_pairs) = if model.caveats.heading_unobservable {
             let rest_only = WristParams {
                 vqf: VqfParams {
                     motion_bias_est_enabled: false,
