@@ -115,21 +115,25 @@ fn with_the_folder_as_the_sensors_history_the_rigs_read_closer_to_their_truth() 
     };
     let (cold, warm) = (summary(&[]), summary(&["--history"]));
     // The butterfly's steps reach 240 deg of relative angle; a gyroscope
-    // scale error reads them short.
+    // scale error reads them short (1 % by 2.4 deg). The trial's own fit
+    // finds the scale too (239.79 deg), so the history need only keep it.
     let max =
         |rows: &std::collections::HashMap<String, (f64, f64)>| rows["butterfly-slow.rec.csv"].0;
     assert!(
-        (max(&warm) - 240.0).abs() < (max(&cold) - 240.0).abs(),
-        "{} against {}",
+        (max(&warm) - 240.0).abs() < 0.3,
+        "{} (alone {})",
         max(&warm),
         max(&cold)
     );
-    // The steppers turning together hold the relative angle at zero.
+    // The wrist locked at 60 deg holds its angle while the arm waves: the
+    // range read is the error, its accelerometers' above all, which one
+    // trial's poses show only in part (1.06 deg alone, 0.51 with the
+    // history, seed 1).
     let range = |rows: &std::collections::HashMap<String, (f64, f64)>| {
-        rows["steppers-synchronized.rec.csv"].1
+        rows["fixed-angle-60.rec.csv"].1
     };
     assert!(
-        range(&warm) < range(&cold),
+        range(&warm) < 0.7 * range(&cold),
         "{} against {}",
         range(&warm),
         range(&cold)

@@ -107,5 +107,16 @@ mod tests {
             a.accel.offset_g.length() > 0.0,
             "the fit found something: {a:?}"
         );
+        // A record stored before the gyroscope's evidence kept how it
+        // moves with the accelerometer's correction reads all the same.
+        let mut older: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let removed = older["evidence"]["gyro_scale"]
+            .as_object_mut()
+            .unwrap()
+            .remove("by_tilt");
+        assert!(removed.is_some(), "{text}");
+        let old: UnitRecord = serde_json::from_value(older).unwrap();
+        assert_eq!(old.evidence.trials, 2);
+        assert!(old.evidence.calibration().accel.offset_g.length() > 0.0);
     }
 }

@@ -76,7 +76,7 @@ enum Line {
     Trial(Box<Trial>),
     Chunk(Chunk),
     Calibration(CalibrationRecord),
-    Unit(UnitRecord),
+    Unit(Box<UnitRecord>),
     Setting(Setting),
     End { records: u64 },
 }
@@ -166,7 +166,7 @@ impl BackupWriter {
     }
 
     fn unit(&mut self, record: &UnitRecord) {
-        self.record(&Line::Unit(record.clone()));
+        self.record(&Line::Unit(Box::new(record.clone())));
     }
 
     fn setting(&mut self, setting: &Setting) {
@@ -282,7 +282,7 @@ pub fn read(bytes: &[u8]) -> Result<(Header, Contents), BackupError> {
                 contents.chunks.entry(c.trial_id).or_default().push(c);
             }
             Line::Calibration(c) => contents.calibrations.push(c),
-            Line::Unit(u) => contents.units.push(u),
+            Line::Unit(u) => contents.units.push(*u),
             Line::Setting(s) => contents.settings.push(s),
             Line::End { records } => {
                 if records != contents.records() {

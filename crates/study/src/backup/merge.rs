@@ -25,7 +25,7 @@ pub enum Write {
         backup_id: u32,
     },
     Calibration(CalibrationRecord),
-    Unit(UnitRecord),
+    Unit(Box<UnitRecord>),
     Setting(Setting),
 }
 
@@ -258,7 +258,7 @@ pub fn plan(here: &Contents, backup: &Contents) -> Plan {
         &backup.units,
         |u| u.sensor.to_string(),
         |u| format!("unit history of sensor {}", u.sensor),
-        Write::Unit,
+        |u| Write::Unit(Box::new(u)),
     );
     by_key(
         &mut out,

@@ -55,6 +55,11 @@ const PLAIN_ITERATIONS: usize = 3;
 const ROBUST_ITERATIONS: usize = 5;
 
 type Params = SVector<f64, 10>;
+/// The parameters that tilt a reading: `[b_x, b_y, b_z, S_xx, S_yy, S_zz,
+/// S_xy, S_xz, S_yz]` (g, and unitless).
+pub type TiltParams = SVector<f64, 9>;
+/// How a reading's direction turns with each of [`TiltParams`], per unit.
+pub type TiltSensitivity = SMatrix<f64, 3, 9>;
 
 /// An accelerometer's correction: `true = (I + scale)^-1 (measured - offset) / (1 + gain)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -102,6 +107,44 @@ impl AccelFit {
         (DMat3::IDENTITY + self.scale).inverse() * (accel_g - self.offset_g) / (1.0 + self.gain)
     }
 
+    /// The corrected reading's direction (a unit vector), and how it turns
+    /// with the nine parameters that tilt it ([`TiltParams`]): first order,
+    /// per unit of each. The gain tilts nothing.
+    pub fn direction_with_sensitivity(&self, accel_g: DVec3) -> (DVec3, TiltSensitivity) {
+        let inverse = (DMat3::IDENTITY + self.scale).inverse();
+        let v = self.apply(accel_g);
+        let length = v.length();
+        if length == 0.0 {
+            return (DVec3::ZERO, TiltSensitivity::zeros());
+        }
+        let u = v / length;
+        // d(v / |v|) = (I - u u') dv / |v|; dv = -W db / (1 + c) for an
+        // offset, -W dS v for a scale (W = (I + S)^-1).
+        let project = |dv: DVec3| (dv - u * u.dot(dv)) / length;
+        let (x, y, z) = (DVec3::X, DVec3::Y, DVec3::Z);
+        let by_offset = |e: DVec3| project(-(inverse * e) / (1.0 + self.gain));
+        let by_scale = |dsv: DVec3| project(-(inverse * dsv));
+        let columns = [
+            by_offset(x),
+            by_offset(y),
+            by_offset(z),
+            by_scale(x * v.x),
+            by_scale(y * v.y),
+            by_scale(z * v.z),
+            by_scale(x * v.y + y * v.x),
+            by_scale(x * v.z + z * v.x),
+            by_scale(y * v.z + z * v.y),
+        ];
+        let sensitivity = TiltSensitivity::from_fn(|i, j| columns[j].to_array()[i]);
+        (u, sensitivity)
+    }
+
+    /// The nine parameters that tilt a reading, in the order
+    /// [`Self::direction_with_sensitivity`] gives their effects.
+    pub fn tilt_params(&self) -> TiltParams {
+        TiltParams::from_fn(|i, _| self.params()[i])
+    }
+
     /// What a unit with these errors reads where the truth is `true_g`, g
     /// ([`Self::apply`] undone).
     #[cfg(test)]
@@ -112,6 +155,15 @@ impl AccelFit {
     /// One Gauss-Newton step of the posterior over the ten parameters
     /// `[b_x, b_y, b_z, S_xx, S_yy, S_zz, S_xy, S_xz, S_yz, gain]`.
     fn step(&self, means: &[Pose], robust: bool) -> Self {
+        let (normal, rhs) = self.normal_equations(means, robust);
+        match normal.cholesky() {
+            Some(c) => Self::from_params(self.params() + c.solve(&rhs), self.poses),
+            None => *self,
+        }
+    }
+
+    /// The posterior's normal equations for a step from this estimate.
+    fn normal_equations(&self, means: &[Pose], robust: bool) -> (SMatrix<f64, 10, 10>, Params) {
         let x0 = self.params();
         let mut normal = SMatrix::<f64, 10, 10>::zeros();
         let mut rhs = Params::zeros();
@@ -141,10 +193,7 @@ impl AccelFit {
             // The prior pulls the whole estimate, not the step, to zero.
             rhs[i] -= x0[i] / (sd * sd);
         }
-        match normal.cholesky() {
-            Some(c) => Self::from_params(x0 + c.solve(&rhs), self.poses),
-            None => *self,
-        }
+        (normal, rhs)
     }
 
     fn params(&self) -> Params {
@@ -330,6 +379,41 @@ mod tests {
                 }
             })
             .collect()
+    }
+
+    #[test]
+    fn a_directions_sensitivity_is_how_it_turns_with_each_tilting_parameter() {
+        let fit = AccelFit {
+            offset_g: DVec3::new(0.02, -0.015, 0.025),
+            scale: DMat3::from_cols(
+                DVec3::new(0.015, 0.004, -0.003),
+                DVec3::new(0.004, -0.01, 0.002),
+                DVec3::new(-0.003, 0.002, 0.02),
+            ),
+            poses: 0,
+            gain: 0.03,
+        };
+        let reading = DVec3::new(0.3, -0.5, 0.8);
+        let (direction, sensitivity) = fit.direction_with_sensitivity(reading);
+        assert!((direction - fit.apply(reading).normalize()).length() < 1e-12);
+        let mut params = fit.params();
+        for j in 0..9 {
+            let step = 1e-6;
+            params[j] += step;
+            let moved = AccelFit::from_params(params, 0).apply(reading).normalize();
+            params[j] -= step;
+            let expected = (moved - direction) / step;
+            let got = DVec3::new(
+                sensitivity[(0, j)],
+                sensitivity[(1, j)],
+                sensitivity[(2, j)],
+            );
+            assert!(
+                (got - expected).length() < 1e-4 * expected.length().max(1.0),
+                "parameter {j}: {got:?} against {expected:?}"
+            );
+        }
+        assert_eq!(fit.tilt_params().as_slice(), &fit.params().as_slice()[..9]);
     }
 
     #[test]

@@ -38,9 +38,10 @@ const CONSISTENT_SES: f64 = 0.5;
 /// (noise, and the rounding of a unit's counts) ...
 const DIRECTION_SD_RAD: f64 = 0.003;
 /// ... less the centripetal and tangential acceleration of an
-/// accelerometer this far from the turning axis, m (unknown: a forearm's
-/// length from the elbow, so a sensor on a motor's shaft is trusted less
-/// than it could be).
+/// accelerometer this far from the turning axis, m, that the gyroscope's
+/// fit leaves (it fits one lever arm per trial, [`super::gyro_fit`]; what
+/// a limb's changing pivot adds on top is unknown, so a sensor on a
+/// motor's shaft is trusted less than it could be).
 const LEVER_M: f64 = 0.05;
 const STANDARD_GRAVITY_M_S2: f64 = 9.806_65;
 /// A step longer than this breaks the integration, s (a gap).
@@ -55,6 +56,9 @@ pub struct Block {
     pub accel_g: DVec3,
     /// The mean rate, deg/s (raw).
     pub rate_dps: DVec3,
+    /// How fast the mean rate changed from the block before's, deg/s^2
+    /// (zero for a segment's first block).
+    pub angular_accel_dps2: DVec3,
     /// The motion was gentle: the mean reading is gravity alone.
     pub gentle: bool,
     /// How well the mean reading gives gravity's direction, rad (1 rad is
@@ -204,6 +208,9 @@ impl Blocker {
         let spread_g2 = (self.accel_sq_sum / n - mean.length_squared()).max(0.0);
         let mean_se_g = libm::sqrt(spread_g2 / n);
         let rate_dps = self.rate_sum / n;
+        let angular_accel_dps2 = self.previous.map_or(DVec3::ZERO, |(rate_before, ..)| {
+            (rate_dps - rate_before) / BLOCK_S
+        });
         let (rate_change_dps, consistent) = match self.previous {
             Some((rate_before, accel_before, turn_before, se_before_g)) => {
                 let carried = (turn_before.inverse() * turn).inverse() * accel_before;
@@ -228,6 +235,7 @@ impl Blocker {
             time_s,
             accel_g,
             rate_dps,
+            angular_accel_dps2,
             gentle,
             direction_sd_rad,
             mean_se_g,

@@ -12,7 +12,7 @@
 //! | --- | --- |
 //! | [`blocks`] | the samples in 0.25 s blocks: gravity where the motion is gentle, the gyroscope's turn |
 //! | [`accel_fit`] | the accelerometer's offsets and symmetric scale, from the poses' magnitudes |
-//! | [`gyro_fit`] | the gyroscope's scale (and mean bias), from the turns between gentle blocks |
+//! | [`gyro_fit`] | the gyroscope's scale (and mean bias and the accelerometer's lever arm), from the turns between gentle blocks |
 //! | this file | [`UnitEvidence`], what a trial shows (from the gentle blocks that turn slowly: a person's fast swings carry the limb's own acceleration), pooled across a unit's trials; [`SelfCalibration`], the corrections it supports |
 //!
 //! Only the offline form fits all of it from the trial itself
@@ -33,12 +33,17 @@ use accel_fit::{AccelFit, PoseCells};
 use alloc::vec::Vec;
 use blocks::{Block, Blocker};
 use glam::{BVec3, DVec3};
-use gyro_fit::{GyroFit, ScaleEvidence};
+use gyro_fit::{lever_acceleration_g, Gravity, GyroFit, ScaleEvidence};
 
 /// A gyroscope scale error is applied once its posterior standard
 /// deviation is under this (else it stays at zero: a scale the motion
 /// barely showed would only add the fit's noise).
 const SCALE_SD_APPLIED: f64 = 0.004;
+
+/// Passes at most of a fit that finds the lever arm ...
+const MAX_LEVER_PASSES: usize = 6;
+/// ... which ends once a pass moves it less than this, m.
+const LEVER_SETTLED_M: f64 = 0.005;
 
 /// The poses come from blocks turning slower than this, deg/s ...
 const SLOW_RATE_DPS: f64 = 30.0;
@@ -119,38 +124,47 @@ impl UnitEvidence {
     /// the first fit's mean bias taken off too, so the scale is fitted from
     /// small turns' errors.
     pub fn of_series(series: &SensorSeries, clip_dps: f64, bias_guess_dps: DVec3) -> Self {
-        let first = Self::of_blocks(&blocks_of(series, clip_dps, bias_guess_dps));
+        let blocks = blocks_of(series, clip_dps, bias_guess_dps);
+        let first = Self::of_blocks(&blocks, LeverArm::Fitted);
         let bias_dps = bias_guess_dps + first.bias_dps;
-        Self::of_blocks(&blocks_of(series, clip_dps, bias_dps)).evidence
+        Self::of_blocks(&blocks_of(series, clip_dps, bias_dps), LeverArm::Fitted).evidence
     }
 
     /// The poses of the gentle blocks that turn slowly enough
     /// ([`slow_rate_dps`]), then the gyroscope's windows between those
     /// against the directions the poses' fit corrects; and the mean bias
-    /// beyond the one the blocks were integrated with.
-    fn of_blocks(blocks: &[Block]) -> BlocksEvidence {
+    /// beyond the one the blocks were integrated with. With the lever arm
+    /// fitted, all of it again, each reading less the acceleration of the
+    /// lever arm found so far, until that settles.
+    fn of_blocks(blocks: &[Block], lever: LeverArm) -> BlocksEvidence {
         let max_rate_dps = slow_rate_dps(blocks);
-        let used = || {
-            blocks
-                .iter()
-                .filter(move |b| b.gentle && b.rate_dps.length() < max_rate_dps)
-        };
-        let mut poses = PoseCells::default();
-        for b in used() {
-            poses.add(b.accel_g, b.direction_sd_rad);
-        }
-        let accel = AccelFit::of_poses(&poses.poses());
-        let mut gyro = GyroFit::default();
-        for b in used() {
-            gyro.add(*b, accel.apply(b.accel_g).normalize_or_zero());
+        let used: Vec<&Block> = blocks
+            .iter()
+            .filter(|b| b.gentle && b.rate_dps.length() < max_rate_dps)
+            .collect();
+        let mut lever_m = DVec3::ZERO;
+        let mut fit = BlocksFit::new(&used, lever_m, lever);
+        if lever == LeverArm::Fitted {
+            // The poses' fit takes part of the arm's acceleration for the
+            // accelerometer's own errors, so each pass finds only part of
+            // what is left (on a stepper's arm 25 cm long: 21 cm, then
+            // 3.4, 0.4, 0.1).
+            for _ in 1..MAX_LEVER_PASSES {
+                let more_m = fit.gyro.estimate().lever_m;
+                lever_m += more_m;
+                fit = BlocksFit::new(&used, lever_m, lever);
+                if more_m.length() < LEVER_SETTLED_M {
+                    break;
+                }
+            }
         }
         BlocksEvidence {
             evidence: Self {
-                poses,
-                gyro_scale: gyro.scale_evidence(),
+                gyro_scale: fit.gyro.scale_evidence(&fit.accel.tilt_params()),
+                poses: fit.poses,
                 trials: 1,
             },
-            bias_dps: gyro.estimate().bias_dps,
+            bias_dps: fit.gyro.estimate().bias_dps,
         }
     }
 
@@ -161,13 +175,21 @@ impl UnitEvidence {
         self.trials += other.trials;
     }
 
+    /// The accelerometer's fit from all the poses; the gyroscope's scale
+    /// errors judged against it, and their standard deviations.
+    fn estimate(&self) -> (AccelFit, (DVec3, DVec3)) {
+        let accel = AccelFit::of_poses(&self.poses.poses());
+        let scale = self.gyro_scale.estimate(&accel.tilt_params());
+        (accel, scale)
+    }
+
     /// The corrections all the evidence supports: the accelerometer's fit,
     /// and the scale errors seen well enough (zero on the others).
     pub fn calibration(&self) -> SelfCalibration {
-        let (scale, scale_sd) = self.gyro_scale.estimate();
+        let (accel, (scale, scale_sd)) = self.estimate();
         let seen = scale_sd.cmplt(DVec3::splat(SCALE_SD_APPLIED));
         SelfCalibration {
-            accel: AccelFit::of_poses(&self.poses.poses()),
+            accel,
             gyro_scale: DVec3::select(seen, scale, DVec3::ZERO),
             gyro_scale_seen: seen,
         }
@@ -179,7 +201,11 @@ impl UnitEvidence {
 /// enough ([`UnitEvidence::calibration`]), refitted every
 /// [`Learner::REFIT_BLOCKS`] blocks from all the trial's blocks so far.
 /// Only the scale: a causal fit of the accelerometer tilts more than it
-/// corrects in a trial's first 15 to 30 s (see the module's note).
+/// corrects in a trial's first 15 to 30 s (see the module's note). No
+/// lever arm either ([`LeverArm::Ignored`]): a trial's first blocks rarely
+/// tell an arm from a scale (a shaft turning at one rate reads its arm's
+/// acceleration as an offset), and fitting one slowed the learning (the
+/// real `song-pitch_slow` read 1.33 deg live against 0.83).
 #[derive(Clone, Debug)]
 pub struct Learner {
     blocker: Blocker,
@@ -218,8 +244,53 @@ impl Learner {
         // The bias the estimator has learnt since: the next blocks are
         // integrated with it (a new segment).
         self.blocker.set_bias_dps(bias_dps);
-        let evidence = UnitEvidence::of_blocks(&self.blocks).evidence;
+        let evidence = UnitEvidence::of_blocks(&self.blocks, LeverArm::Ignored).evidence;
         Some(evidence.calibration().gyro_scale)
+    }
+}
+
+/// Whether a fit finds the accelerometer's lever arm too: where it sits
+/// from the point its sensor turns about, whose centripetal and
+/// tangential acceleration it reads on top of gravity ([`Gravity::at`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum LeverArm {
+    Fitted,
+    /// Taken as zero.
+    Ignored,
+}
+
+/// The poses, the accelerometer's fit from them and the gyroscope's
+/// windows, each reading less the acceleration of a lever arm.
+struct BlocksFit {
+    poses: PoseCells,
+    accel: AccelFit,
+    gyro: GyroFit,
+}
+
+impl BlocksFit {
+    /// `lever_m`: the lever arm taken off, m (sensor frame); the gyroscope's
+    /// fit finds the rest where `lever` says.
+    fn new(used: &[&Block], lever_m: DVec3, lever: LeverArm) -> Self {
+        let mut poses = PoseCells::default();
+        for b in used {
+            poses.add(
+                b.accel_g - lever_acceleration_g(b, lever_m),
+                b.direction_sd_rad,
+            );
+        }
+        let accel = AccelFit::of_poses(&poses.poses());
+        let mut gyro = GyroFit::with_lever_taken(lever_m);
+        for b in used {
+            let gravity = Gravity::at(b, &accel, lever_m);
+            gyro.add(
+                **b,
+                match lever {
+                    LeverArm::Fitted => gravity,
+                    LeverArm::Ignored => gravity.lever_ignored(),
+                },
+            );
+        }
+        Self { poses, accel, gyro }
     }
 }
 
@@ -377,8 +448,8 @@ mod tests {
         let first = trial(DVec3::new(2.0, -3.0, 5.0));
         let mut pooled = first.clone();
         pooled.merge(&trial(DVec3::new(-4.0, 1.0, -2.0)));
-        let (alone, alone_sd) = first.gyro_scale.estimate();
-        let (both, both_sd) = pooled.gyro_scale.estimate();
+        let (_, (alone, alone_sd)) = first.estimate();
+        let (_, (both, both_sd)) = pooled.estimate();
         // Two trials' information: the standard deviation shrinks by about
         // the square root of two, and the estimate keeps to the truth.
         let shrunk = both_sd / alone_sd;
@@ -401,10 +472,13 @@ mod tests {
         // offsets and tilted it by 1.2 deg.
         for axis in [DVec3::X, DVec3::Y] {
             let tilt = worst_tilt_deg(&fit, &errors, axis);
-            assert!(tilt < 0.35, "{tilt} deg about {axis}: {:?}", fit.accel);
+            assert!(tilt < 0.4, "{tilt} deg about {axis}: {:?}", fit.accel);
         }
+        // 0.0044 g off: at one rate per axis a lever arm the fit finds
+        // takes a little of the offsets (0.0035 with none fitted, and the
+        // worst tilt 0.29 deg where it is 0.36).
         assert!(
-            (fit.accel.offset_g - errors.offset_g).length() < 0.004,
+            (fit.accel.offset_g - errors.offset_g).length() < 0.005,
             "{:?}",
             fit.accel
         );
@@ -416,6 +490,17 @@ mod tests {
     /// also feels the centripetal acceleration, as a forearm swung at the
     /// shoulder does.
     fn swinging(slow_dps: f64, fast_dps: f64, lever_m: DVec3, accel: AccelFit) -> SensorSeries {
+        swinging_read_by(slow_dps, fast_dps, lever_m, accel, DVec3::ZERO)
+    }
+
+    /// [`swinging`], its rates read `1 + scale` times the truth.
+    fn swinging_read_by(
+        slow_dps: f64,
+        fast_dps: f64,
+        lever_m: DVec3,
+        accel: AccelFit,
+        scale: DVec3,
+    ) -> SensorSeries {
         let mut s = SensorSeries::default();
         let mut q = DQuat::from_axis_angle(DVec3::new(1.0, 1.0, 0.0).normalize(), 50.0 * DEG);
         for k in 0..21_600 {
@@ -432,7 +517,7 @@ mod tests {
                 k as i64 * 10,
                 k as f64 * 10.0,
                 (measured + centripetal_g).to_array(),
-                rate_dps.to_array(),
+                (rate_dps * (DVec3::ONE + scale)).to_array(),
             );
         }
         s
@@ -449,6 +534,87 @@ mod tests {
         // (the swings' poses too) it read 0.010.
         let off_g = (fit.accel.offset_g - errors.offset_g).length();
         assert!(off_g < 0.004, "{off_g} g off: {:?}", fit.accel);
+    }
+
+    /// A stepper's arm: the sensor `lever_m` from the shaft (sensor frame,
+    /// m), swung to and fro over 90 deg about its y axis at 30 deg/s from
+    /// a pose hanging below it, each swing's rate ramped up and down over
+    /// a second; its rates read `1 + scale` times the truth.
+    fn on_an_arm(lever_m: DVec3, scale: DVec3) -> SensorSeries {
+        let mut s = SensorSeries::default();
+        let start = DQuat::from_axis_angle(DVec3::X, 20.0 * DEG);
+        let swing_s = 4.0;
+        let (mut angle, mut w_before) = (0.0f64, DVec3::ZERO);
+        for k in 0..12_000 {
+            let t = k as f64 / 100.0;
+            let phase = t % swing_s;
+            let ramp = (phase.min(swing_s - phase)).min(1.0);
+            let sign = if (t / swing_s) as usize % 2 == 0 {
+                1.0
+            } else {
+                -1.0
+            };
+            let rate_dps = DVec3::Y * 30.0 * sign * ramp;
+            angle += rate_dps.y * 0.01;
+            let q = start * DQuat::from_axis_angle(DVec3::Y, angle * DEG);
+            let w = rate_dps * DEG;
+            let dw = (w - w_before) / 0.01;
+            w_before = w;
+            let own_g = (w.cross(w.cross(lever_m)) + dw.cross(lever_m)) / 9.806_65;
+            s.push(
+                k as i64 * 10,
+                k as f64 * 10.0,
+                (q.inverse() * DVec3::Z + own_g).to_array(),
+                (rate_dps * (DVec3::ONE + scale)).to_array(),
+            );
+        }
+        s
+    }
+
+    #[test]
+    fn a_sensor_on_an_arm_reads_its_gyroscope_scale_with_the_arms_swing_taken_off() {
+        let scale = DVec3::new(0.0, -0.012, 0.0);
+        // 25 cm from the shaft.
+        let s = on_an_arm(DVec3::new(-0.25, 0.0, 0.05), scale);
+        let blocks = blocks_of(&s, 250.0, DVec3::ZERO);
+        let read = |lever| {
+            let evidence = UnitEvidence::of_blocks(&blocks, lever).evidence;
+            evidence.estimate().1 .0.y
+        };
+        let (fitted, ignored) = (read(LeverArm::Fitted), read(LeverArm::Ignored));
+        assert!(
+            (fitted - scale.y).abs() < 0.001,
+            "{fitted} (the arm ignored: {ignored})"
+        );
+        assert!(
+            (ignored - scale.y).abs() > 0.002,
+            "the arm ignored: {ignored}"
+        );
+    }
+
+    #[test]
+    fn a_trials_gyroscope_is_judged_against_the_accelerometer_all_its_units_trials_fit() {
+        let errors = accel_errors();
+        let scale = DVec3::new(0.02, -0.015, 0.01);
+        let start = DQuat::from_axis_angle(DVec3::new(1.0, 1.0, 0.0).normalize(), 50.0 * DEG);
+        let trial = |axes: &[DVec3], seconds| {
+            let s = series_about(axes, start, scale, DVec3::ZERO, errors, seconds);
+            UnitEvidence::of_series(&s, 250.0, DVec3::ZERO)
+        };
+        // Turns about x alone show the x scale, and too few poses to fit
+        // the accelerometer; turns about y and z show no x scale, and the
+        // poses.
+        let about_x = trial(&[DVec3::X], 20.0);
+        let mut pooled = about_x.clone();
+        pooled.merge(&trial(&[DVec3::Y, DVec3::Z], 120.0));
+        let (_, (alone, _)) = about_x.estimate();
+        let (_, (both, _)) = pooled.estimate();
+        // Alone 1 % off; pooled a quarter of that (what is left: turns
+        // about one axis at one rate tell a lever arm from a scale only
+        // in part).
+        let (off_alone, off_pooled) = ((alone.x - scale.x).abs(), (both.x - scale.x).abs());
+        assert!(off_alone > 0.005, "alone {alone:?}");
+        assert!(off_pooled < off_alone / 3.0, "{both:?} (alone {alone:?})");
     }
 
     #[test]
