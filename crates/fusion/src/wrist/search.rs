@@ -153,10 +153,22 @@ pub(crate) struct MountingSearch {
     screen: Vec<(SensorEstimate, ForearmAt)>,
     starts: Vec<Mounting>,
     fits: Vec<AxisEstimate>,
-    /// The refinement of the best start, once every start is fitted, and
-    /// whether another start fits as well.
-    refining: Option<(AxisFit, bool)>,
+    /// The refinement under way, once every start is fitted: its quick
+    /// fit's residual, deg, and the fit.
+    refining: Option<(f64, AxisFit)>,
+    /// The starts still to refine should this one fail, best first.
+    to_refine: Vec<AxisEstimate>,
+    /// Another start with other axes fits as well as the best.
+    ambiguous: bool,
+    /// The best refinement so far.
+    refined: Option<AxisEstimate>,
 }
+
+/// Starts refined at most, should a refinement fit worse than its quick fit.
+const MAX_REFINED: usize = 3;
+
+/// Starts whose mountings differ by less than this are the same start, deg.
+const SAME_START_DEG: f64 = 20.0;
 
 impl MountingSearch {
     pub(crate) fn new(pairs: &[(SensorEstimate, ForearmAt)], params: &WristParams) -> Self {
@@ -179,6 +191,9 @@ impl MountingSearch {
             fits: Vec::with_capacity(starts.len()),
             starts,
             refining: None,
+            to_refine: Vec::new(),
+            ambiguous: false,
+            refined: None,
         }
     }
 
@@ -188,9 +203,12 @@ impl MountingSearch {
     /// The result is the best start refined, or, where no start identified
     /// the axes (each start's quick fit sees a quarter of the samples, so
     /// on a short window none may), the fit from the nominal mounting;
-    /// either, once identified, with its zeros centred.
+    /// either, once identified, with its zeros centred. A refinement that
+    /// fits worse than its quick fit (the heading tracked under a start's
+    /// zeros can lead the full fit astray) hands over to the next best
+    /// start, up to [`MAX_REFINED`] in all, and the best refinement stands.
     pub(crate) fn step(&mut self, pairs: &[(SensorEstimate, ForearmAt)]) -> Option<AxisEstimate> {
-        let params = &self.params;
+        let params = &self.params.clone();
         if let Some(&start) = self.starts.get(self.fits.len()) {
             let quick = AxisParams {
                 iterations: 8,
@@ -200,39 +218,88 @@ impl MountingSearch {
             self.fits.push(axes::estimate(&samples, start, &quick));
             return None;
         }
-        let Some((fit, ambiguous)) = self.refining.as_mut() else {
-            self.fits
-                .sort_by(|a, b| a.residual_deg.total_cmp(&b.residual_deg));
-            let best = self.fits.iter().find(|f| f.identified).copied();
-            // Any fit as good, identified or not (a flat direction is a
-            // family of solutions), with other axes: the motion cannot
-            // tell them apart.
-            let ambiguous = best.is_some_and(|best| {
-                self.fits.iter().any(|f| {
-                    f.residual_deg <= best.residual_deg + AMBIGUOUS_WITHIN_DEG
-                        && !f.same_axes(&best, 10.0)
-                })
-            });
-            let start = best.map_or(Mounting::NOMINAL, |b| b.mounting);
+        if self.refining.is_none() && self.refined.is_none() {
+            self.plan_refinements();
+        }
+        let Some((quick_deg, fit)) = self.refining.as_mut() else {
+            let start = self
+                .to_refine
+                .pop()
+                .map_or(Mounting::NOMINAL, |b| b.mounting);
+            let quick_deg = self
+                .fits
+                .iter()
+                .find(|f| f.mounting == start)
+                .map_or(f64::INFINITY, |f| f.residual_deg);
             let samples = axis_samples(pairs, params, start, AXIS_FIT_STRIDE_MS);
-            let fit = AxisFit::new(samples, start, AxisParams::default());
-            self.refining = Some((fit, ambiguous));
+            self.refining = Some((
+                quick_deg,
+                AxisFit::new(samples, start, AxisParams::default()),
+            ));
             return None;
         };
         if !fit.step() {
             return None;
         }
         let mut refined = fit.result();
+        let held = refined.residual_deg <= *quick_deg + AMBIGUOUS_WITHIN_DEG;
+        self.refining = None;
+        if self
+            .refined
+            .is_none_or(|r| refined.residual_deg < r.residual_deg)
+        {
+            self.refined = Some(refined);
+        }
+        if !held && !self.to_refine.is_empty() {
+            return None;
+        }
+        refined = self.refined.take()?;
         if refined.identified {
             let samples = axis_samples(pairs, params, refined.mounting, AXIS_FIT_STRIDE_MS);
             refined.mounting = axes::centred(refined.mounting, &samples);
         }
-        if *ambiguous {
+        if self.ambiguous {
             refined.ambiguous = true;
             refined.identified = false;
         }
+        // Ready for another search on other pairs.
+        self.to_refine.clear();
         Some(refined)
     }
+
+    /// The starts to refine, the best last, and whether another start with
+    /// other axes fits as well as the best.
+    fn plan_refinements(&mut self) {
+        self.fits
+            .sort_by(|a, b| a.residual_deg.total_cmp(&b.residual_deg));
+        let best = self.fits.iter().find(|f| f.identified).copied();
+        // Any fit as good, identified or not (a flat direction is a
+        // family of solutions), with other axes: the motion cannot
+        // tell them apart.
+        self.ambiguous = best.is_some_and(|best| {
+            self.fits.iter().any(|f| {
+                f.residual_deg <= best.residual_deg + AMBIGUOUS_WITHIN_DEG
+                    && !f.same_axes(&best, 10.0)
+            })
+        });
+        let mut chosen: Vec<AxisEstimate> = Vec::new();
+        for f in self.fits.iter().filter(|f| f.identified) {
+            if chosen.len() == MAX_REFINED {
+                break;
+            }
+            if !chosen.iter().any(|c| same_start(c.mounting, f.mounting)) {
+                chosen.push(*f);
+            }
+        }
+        chosen.reverse();
+        self.to_refine = chosen;
+    }
+}
+
+/// Two mountings within [`SAME_START_DEG`] of each other, both sensors.
+fn same_start(a: Mounting, b: Mounting) -> bool {
+    let within = |p: glam::DQuat, q: glam::DQuat| p.angle_between(q) < SAME_START_DEG.to_radians();
+    within(a.hand, b.hand) && within(a.forearm, b.forearm)
 }
 
 /// Starting mountings for an unknown mounting: each sensor's joint axis
