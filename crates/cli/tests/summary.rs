@@ -129,9 +129,8 @@ fn with_the_folder_as_the_sensors_history_the_rigs_read_closer_to_their_truth() 
     // range read is the error, its accelerometers' above all, which one
     // trial's poses show only in part (1.06 deg alone, 0.51 with the
     // history, seed 1).
-    let range = |rows: &std::collections::HashMap<String, (f64, f64)>| {
-        rows["fixed-angle-60.rec.csv"].1
-    };
+    let range =
+        |rows: &std::collections::HashMap<String, (f64, f64)>| rows["fixed-angle-60.rec.csv"].1;
     assert!(
         range(&warm) < 0.7 * range(&cold),
         "{} against {}",
