@@ -16,9 +16,9 @@
 //! | this file | [`UnitEvidence`], what a trial shows (from the gentle blocks that turn slowly: a person's fast swings carry the limb's own acceleration), pooled across a unit's trials; [`SelfCalibration`], the corrections it supports |
 //!
 //! Only the offline form fits all of it from the trial itself
-//! ([`super::unit_evidence`]): a causal fit of the accelerometer needs 15
-//! to 30 s of a trial's poses before it corrects more than it tilts, and
-//! on trials of a few minutes that start decides its error. The streaming
+//! ([`super::unit_evidence`]): a causal fit of the accelerometer, refitted
+//! as the poses come, helps a motor's shaft within seconds but tilts a
+//! person's limb for minutes (see [`Learner`]). The streaming
 //! form starts from the unit's history instead, the evidence of its
 //! earlier trials ([`super::WristStream::with_calibrations`]), and learns
 //! the gyroscope's scale as the trial goes ([`Learner`]) along the axes
@@ -200,8 +200,17 @@ impl UnitEvidence {
 /// gyroscope's scale error is applied once the evidence shows it well
 /// enough ([`UnitEvidence::calibration`]), refitted every
 /// [`Learner::REFIT_BLOCKS`] blocks from all the trial's blocks so far.
-/// Only the scale: a causal fit of the accelerometer tilts more than it
-/// corrects in a trial's first 15 to 30 s (see the module's note). No
+/// Only the scale. A causal fit of the accelerometer, applied at each
+/// refit, helps a rig whose poses are gravity alone (first trials: the
+/// simulated fast butterfly read 1.06 deg against 1.59, the real
+/// `song-pitch_slow` 0.63 against 0.83), but a person's gentle blocks
+/// still carry the limb's swing, and a fit from the first minutes' few
+/// poses reads it as offsets: the simulated 60-minute session's first 10
+/// minutes read 2.12 deg against 0.55 (seed 1). Applying a fit only once
+/// two refits agree within a pose's own direction uncertainty read 2.03;
+/// only once the last fit read the next blocks' magnitudes closer to 1 g
+/// than no fit, 1.98, its flexion 2 to 3 deg off from the third minute
+/// to the eighth. No
 /// lever arm either ([`LeverArm::Ignored`]): a trial's first blocks rarely
 /// tell an arm from a scale (a shaft turning at one rate reads its arm's
 /// acceleration as an offset), and fitting one slowed the learning (the
