@@ -17,8 +17,8 @@
 //!
 //! Only the offline form fits all of it from the trial itself
 //! ([`super::unit_evidence`]): a causal fit of the accelerometer, refitted
-//! as the poses come, helps a motor's shaft within seconds but tilts a
-//! person's limb for minutes (see [`Learner`]). The streaming
+//! as the poses come, helps a motor's shaft within seconds but misreads a
+//! person's limb (see [`Learner`]). The streaming
 //! form starts from the unit's history instead, the evidence of its
 //! earlier trials ([`super::WristStream::with_calibrations`]), and learns
 //! the gyroscope's scale as the trial goes ([`Learner`]) along the axes
@@ -203,14 +203,12 @@ impl UnitEvidence {
 /// Only the scale. A causal fit of the accelerometer, applied at each
 /// refit, helps a rig whose poses are gravity alone (first trials: the
 /// simulated fast butterfly read 1.06 deg against 1.59, the real
-/// `song-pitch_slow` 0.63 against 0.83), but a person's gentle blocks
-/// still carry the limb's swing, and a fit from the first minutes' few
-/// poses reads it as offsets: the simulated 60-minute session's first 10
-/// minutes read 2.12 deg against 0.55 (seed 1). Applying a fit only once
-/// two refits agree within a pose's own direction uncertainty read 2.03;
-/// only once the last fit read the next blocks' magnitudes closer to 1 g
-/// than no fit, 1.98, its flexion 2 to 3 deg off from the third minute
-/// to the eighth. No
+/// `song-pitch_slow` 0.63 against 0.83), but not free human motion: the
+/// simulated 60-minute session's first 10 minutes read 2.12 deg against
+/// 0.55 (seed 1), and on seed 2 its last 10 minutes 2.6 against 0.59,
+/// though by then the fit was within 0.01 g of the offline form's, whose
+/// angles it serves well. What a changing calibration does to the rest of
+/// the streaming form is the open question. No
 /// lever arm either ([`LeverArm::Ignored`]): a trial's first blocks rarely
 /// tell an arm from a scale (a shaft turning at one rate reads its arm's
 /// acceleration as an offset), and fitting one slowed the learning (the
