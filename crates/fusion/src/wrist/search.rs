@@ -156,7 +156,8 @@ pub(crate) struct MountingSearch {
     /// The refinement under way, once every start is fitted: its quick
     /// fit's residual, deg, and the fit.
     refining: Option<(f64, AxisFit)>,
-    /// The starts still to refine should this one fail, best first.
+    /// The starts still to refine should this one fail, best last (the
+    /// next to pop).
     to_refine: Vec<AxisEstimate>,
     /// Another start with other axes fits as well as the best.
     ambiguous: bool,
@@ -208,13 +209,13 @@ impl MountingSearch {
     /// zeros can lead the full fit astray) hands over to the next best
     /// start, up to [`MAX_REFINED`] in all, and the best refinement stands.
     pub(crate) fn step(&mut self, pairs: &[(SensorEstimate, ForearmAt)]) -> Option<AxisEstimate> {
-        let params = &self.params.clone();
+        let params = self.params;
         if let Some(&start) = self.starts.get(self.fits.len()) {
             let quick = AxisParams {
                 iterations: 8,
                 ..AxisParams::default()
             };
-            let samples = axis_samples(&self.screen, params, start, AXIS_SEARCH_STRIDE_MS);
+            let samples = axis_samples(&self.screen, &params, start, AXIS_SEARCH_STRIDE_MS);
             self.fits.push(axes::estimate(&samples, start, &quick));
             return None;
         }
@@ -231,7 +232,7 @@ impl MountingSearch {
                 .iter()
                 .find(|f| f.mounting == start)
                 .map_or(f64::INFINITY, |f| f.residual_deg);
-            let samples = axis_samples(pairs, params, start, AXIS_FIT_STRIDE_MS);
+            let samples = axis_samples(pairs, &params, start, AXIS_FIT_STRIDE_MS);
             self.refining = Some((
                 quick_deg,
                 AxisFit::new(samples, start, AxisParams::default()),
@@ -255,7 +256,7 @@ impl MountingSearch {
         }
         refined = self.refined.take()?;
         if refined.identified {
-            let samples = axis_samples(pairs, params, refined.mounting, AXIS_FIT_STRIDE_MS);
+            let samples = axis_samples(pairs, &params, refined.mounting, AXIS_FIT_STRIDE_MS);
             refined.mounting = axes::centred(refined.mounting, &samples);
         }
         if self.ambiguous {

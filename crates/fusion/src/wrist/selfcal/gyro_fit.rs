@@ -179,9 +179,7 @@ impl GyroFit {
         }
         rhs
     }
-}
 
-impl GyroFit {
     /// A gentle block with its gravity direction: paired with the gentle
     /// block about `WINDOW_S` before it in the same segment, if any.
     pub fn add(&mut self, block: Block, gravity: Gravity) {

@@ -200,19 +200,11 @@ impl UnitEvidence {
 /// gyroscope's scale error is applied once the evidence shows it well
 /// enough ([`UnitEvidence::calibration`]), refitted every
 /// [`Learner::REFIT_BLOCKS`] blocks from all the trial's blocks so far.
-/// Only the scale. A causal fit of the accelerometer, applied at each
-/// refit, helps a rig whose poses are gravity alone (first trials: the
-/// simulated fast butterfly read 1.06 deg against 1.59, the real
-/// `song-pitch_slow` 0.63 against 0.83), but not free human motion: the
-/// simulated 60-minute session's first 10 minutes read 2.07 deg against
-/// 0.55 (seed 1), the first fits from a few poses reading the limb's own
-/// acceleration as offsets. Later the fit comes within 0.01 g of the
-/// offline form's, yet the angles keep an offset: the zero offsets the
-/// streaming form carries across early mountings of unknown zero stay
-/// when a mounting of known zero is adopted (dropping them there brought
-/// seed 2's last 10 minutes from 2.6 deg to 0.52, against 0.59 without
-/// the fit). Waiting for 20 poses kept the first minutes within 18 %
-/// but lost most of the rigs' gain. No lever arm either
+/// Only the scale: a causal fit of the accelerometer helps a rig whose
+/// poses are gravity alone, but a person's first few poses carry the
+/// limb's own acceleration, and a fit from them misreads the first
+/// minutes of free motion (the simulated 60-minute session's first 10
+/// minutes read about 2 deg against 0.55). No lever arm either
 /// ([`LeverArm::Ignored`]): a trial's first blocks rarely tell an arm
 /// from a scale (a shaft turning at one rate reads its arm's acceleration
 /// as an offset), and fitting one slowed the learning (the real
