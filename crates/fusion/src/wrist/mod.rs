@@ -27,6 +27,7 @@
 //! | `offline` | the whole-trial form: forward and backward passes blended; the joint model (hinge, two-axis wrist, any mounting) chosen from the data |
 
 mod axes;
+mod carry;
 mod combine;
 mod declip;
 mod heading;

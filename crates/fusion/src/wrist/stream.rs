@@ -5,6 +5,7 @@
 //! gyroscope peak, the time to bridge it (at most `declip_max_s`).
 
 use super::axes::AxisSample;
+use super::carry::CarriedZero;
 use super::combine::{Combiner, ForearmAt};
 use super::live_search::LiveSearch;
 use super::mounting::Mounting;
@@ -46,11 +47,8 @@ pub struct WristStream {
     zero_unknown: bool,
     /// Adoptions running whose mounting leaves the zero unknown.
     turned_adoptions: u8,
-    /// Added to the two-axis model's angles, deg (flexion, deviation): where
-    /// a refit moves a mounting whose zero is not known to another such,
-    /// the angles carry on from where they were instead of jumping by the
-    /// change of a zero no motion shows.
-    carried_deg: (f64, f64),
+    /// Added to the two-axis model's angles across refits ([`CarriedZero`]).
+    carried: CarriedZero,
     scratch: Vec<SensorEstimate>,
 }
 
@@ -80,7 +78,7 @@ impl WristStream {
             watch: ModelWatch::default(),
             zero_unknown: false,
             turned_adoptions: 0,
-            carried_deg: (0.0, 0.0),
+            carried: CarriedZero::default(),
             scratch: Vec::new(),
         }
     }
@@ -280,7 +278,7 @@ impl WristStream {
         self.refit = Some(AxisRefit::anchored(mounting));
         self.turned_adoptions = 0;
         // A mounting from every direction: its own zero (and sign) from here.
-        self.carried_deg = (0.0, 0.0);
+        self.carried = CarriedZero::default();
         true
     }
 
@@ -292,8 +290,7 @@ impl WristStream {
 
     /// `raw` with the carried offsets added.
     fn carried(&self, mut raw: WristSample) -> WristSample {
-        raw.angle.flexion_deg += self.carried_deg.0;
-        raw.angle.deviation_deg += self.carried_deg.1;
+        raw.angle = self.carried.apply(raw.angle);
         raw
     }
 
@@ -315,15 +312,14 @@ impl WristStream {
             heading_rad,
         };
         if let Some(mounting) = refit.observe(pair, self.combiner.mounting()) {
-            if !mounting.zero_known() && !self.combiner.mounting().zero_known() {
-                // The same pair under the new mounting: the change is the
-                // zero's, which neither mounting knows.
-                let mut probe = self.combiner.clone();
-                probe.set_mounting(mounting);
-                let moved = probe.combine(hand, forearm);
-                self.carried_deg.0 += sample.angle.flexion_deg - moved.angle.flexion_deg;
-                self.carried_deg.1 += sample.angle.deviation_deg - moved.angle.deviation_deg;
-            }
+            let combiner = &self.combiner;
+            self.carried
+                .adopt(&combiner.mounting(), &mounting, &sample.angle, || {
+                    // The same pair under the new mounting.
+                    let mut probe = combiner.clone();
+                    probe.set_mounting(mounting);
+                    probe.combine(hand, forearm).angle
+                });
             self.combiner.set_mounting(mounting);
             self.turned_adoptions = if mounting.zero_known() {
                 0
