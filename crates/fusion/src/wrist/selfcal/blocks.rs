@@ -100,11 +100,23 @@ pub struct Blocker {
     /// The sum of the readings' squared lengths, g^2 (for their spread).
     accel_sq_sum: f64,
     rate_sum: DVec3,
-    /// The block before, in this segment: its mean rate, deg/s, mean
-    /// reading, g, and turn at its middle.
-    previous: Option<(DVec3, DVec3, DQuat, f64)>,
+    /// The block before, in this segment.
+    previous: Option<BlockBefore>,
     /// The state at the block's middle sample so far.
     middle: Option<(f64, DQuat, DMat3, DMat3)>,
+}
+
+/// What a block leaves for the next one to compare itself with.
+#[derive(Clone, Copy, Debug)]
+struct BlockBefore {
+    /// Mean rate, deg/s.
+    rate_dps: DVec3,
+    /// Mean reading, g, in the sensor's frame at its middle.
+    accel_g: DVec3,
+    /// The segment's turn at its middle.
+    turn: DQuat,
+    /// The mean reading's standard error, g.
+    mean_se_g: f64,
 }
 
 impl Blocker {
@@ -151,7 +163,12 @@ impl Blocker {
             self.start_s = time_s;
         } else if time_s - self.start_s >= BLOCK_S {
             finished = self.finish();
-            self.previous = finished.map(|b| (b.rate_dps, b.accel_g, b.turn, b.mean_se_g));
+            self.previous = finished.map(|b| BlockBefore {
+                rate_dps: b.rate_dps,
+                accel_g: b.accel_g,
+                turn: b.turn,
+                mean_se_g: b.mean_se_g,
+            });
             self.reset_block(time_s);
         }
         // The turn over this step, at the rate read at its end. A change
@@ -208,19 +225,20 @@ impl Blocker {
         let spread_g2 = (self.accel_sq_sum / n - mean.length_squared()).max(0.0);
         let mean_se_g = libm::sqrt(spread_g2 / n);
         let rate_dps = self.rate_sum / n;
-        let angular_accel_dps2 = self.previous.map_or(DVec3::ZERO, |(rate_before, ..)| {
-            (rate_dps - rate_before) / BLOCK_S
-        });
-        let (rate_change_dps, consistent) = match self.previous {
-            Some((rate_before, accel_before, turn_before, se_before_g)) => {
-                let carried = (turn_before.inverse() * turn).inverse() * accel_before;
-                let noise_g = CONSISTENT_SES * (se_before_g + mean_se_g);
+        // The change of rate since the block before, and whether that
+        // block's reading, carried by the turn between, agrees with this one.
+        let (rate_change, consistent) = match self.previous {
+            Some(before) => {
+                let carried = (before.turn.inverse() * turn).inverse() * before.accel_g;
+                let noise_g = CONSISTENT_SES * (before.mean_se_g + mean_se_g);
                 let agrees = carried.angle_between(accel_g) < CONSISTENT_DEG.to_radians() + noise_g
                     && (carried.length() - accel_g.length()).abs() < CONSISTENT_G + noise_g;
-                ((rate_dps - rate_before).length(), agrees)
+                (Some(rate_dps - before.rate_dps), agrees)
             }
-            None => (f64::INFINITY, false),
+            None => (None, false),
         };
+        let angular_accel_dps2 = rate_change.map_or(DVec3::ZERO, |c| c / BLOCK_S);
+        let rate_change_dps = rate_change.map_or(f64::INFINITY, DVec3::length);
         let rate_rad_s = rate_dps.length() * DEG;
         let angular_acceleration_rad_s2 = rate_change_dps * DEG / BLOCK_S;
         let direction_sd_rad = DIRECTION_SD_RAD
