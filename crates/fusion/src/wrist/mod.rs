@@ -33,6 +33,7 @@ mod declip;
 mod heading;
 mod hinge;
 mod hinge_mounting;
+mod lever;
 mod live_search;
 mod mounting;
 mod offline;
@@ -45,6 +46,7 @@ mod stream;
 mod watch;
 
 pub use axes::{AxisEstimate, AxisParams};
+pub use lever::LeverParams;
 pub use mounting::Mounting;
 pub use offline::{unit_evidence, AxisSearch};
 pub use params::WristParams;

@@ -1,6 +1,7 @@
 //! The wrist method's settings. Every one is a time, an angle or a rate,
 //! so none depends on the sampling rate.
 
+use super::lever::LeverParams;
 use crate::vqf::VqfParams;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -59,6 +60,9 @@ pub struct WristParams {
     /// The time over which confidence returns after the start, a gap or a
     /// saturation, s.
     pub settle_s: f64,
+    /// The causal form's fit of each accelerometer's lever arm
+    /// ([`super::lever`]), on a unit whose history showed its gyroscope.
+    pub lever: LeverParams,
 }
 
 impl Default for WristParams {
@@ -84,6 +88,7 @@ impl Default for WristParams {
             forearm_wait_s: 0.1,
             declip_max_s: 0.12,
             settle_s: 2.0,
+            lever: LeverParams::default(),
         }
     }
 }

@@ -5,6 +5,7 @@
 //! sample's quality flags.
 
 use super::declip::{Declipper, Timed};
+use super::lever::LeverArm;
 use super::selfcal::{Learner, SelfCalibration};
 use super::WristParams;
 use crate::input::{SensorSeries, StreamSample};
@@ -90,6 +91,9 @@ pub struct SensorTracker {
     /// The gyroscope's scale learnt from the trial as it goes (the
     /// streaming form), along the axes `calibration` has not shown.
     learner: Option<alloc::boxed::Box<Learner>>,
+    /// The accelerometer's lever arm, fitted as the samples come and taken
+    /// off each reading ([`Self::taking_off_lever_arm`]).
+    lever: Option<LeverArm>,
 }
 
 impl SensorTracker {
@@ -111,6 +115,7 @@ impl SensorTracker {
             rest_bias_rad_s: DVec3::ZERO,
             calibration: SelfCalibration::default(),
             learner: None,
+            lever: None,
         }
     }
 
@@ -125,6 +130,20 @@ impl SensorTracker {
     /// Corrects every sample by `calibration` (the unit's self-calibration).
     pub fn with_calibration(mut self, calibration: SelfCalibration) -> Self {
         self.calibration = calibration;
+        self
+    }
+
+    /// Fits the accelerometer's lever arm as the samples come and takes its
+    /// acceleration off each reading ([`LeverArm`]). Only where the
+    /// calibration ([`Self::with_calibration`]) knows the gyroscope's scale
+    /// on some axis: with the scale unknown, the estimator's gravity errs
+    /// in step with the rate, which the arm's acceleration also follows,
+    /// and the fit takes one for the other (the simulated butterfly-fast
+    /// trial, a unit's first, read worse on every seed).
+    pub fn taking_off_lever_arm(mut self) -> Self {
+        if self.calibration.gyro_scale_seen.any() {
+            self.lever = Some(LeverArm::new(self.params.lever));
+        }
         self
     }
 
@@ -273,7 +292,12 @@ impl SensorTracker {
             }
         }
         let gyr = DVec3::from_array(self.calibration.gyro_dps(s.gyro_dps)) * DEG;
-        let acc_g = DVec3::from_array(self.calibration.accel_g(s.accel_g));
+        let mut acc_g = DVec3::from_array(self.calibration.accel_g(s.accel_g));
+        if let Some(lever) = self.lever.as_mut() {
+            let gravity_g = vqf.quat_6d().inverse() * DVec3::Z;
+            let rate = gyr - vqf.bias_estimate().0;
+            acc_g -= lever.push(rate, step_ms / 1000.0, acc_g, gravity_g);
+        }
         let disturbed = (acc_g.length() - 1.0).abs() > p.disturbance_g;
         let rate_dps = (gyr - vqf.bias_estimate().0).length() / DEG;
         let quiet = !disturbed && rate_dps < p.fast_max_rate_dps;

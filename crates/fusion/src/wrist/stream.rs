@@ -85,11 +85,16 @@ impl WristStream {
 
     /// Corrects each sensor's samples by its unit's calibration, [hand,
     /// forearm], from the unit's history (its earlier trials' evidence:
-    /// [`super::selfcal::UnitEvidence::calibration`]).
+    /// [`super::selfcal::UnitEvidence::calibration`]); where that knows the
+    /// gyroscope, the accelerometer's lever arm is fitted and taken off too
+    /// ([`SensorTracker::taking_off_lever_arm`]).
     pub fn with_calibrations(mut self, calibrations: [SelfCalibration; 2]) -> Self {
         let [hand, forearm] = calibrations;
-        self.hand = self.hand.with_calibration(hand);
-        self.forearm = self.forearm.with_calibration(forearm);
+        self.hand = self.hand.with_calibration(hand).taking_off_lever_arm();
+        self.forearm = self
+            .forearm
+            .with_calibration(forearm)
+            .taking_off_lever_arm();
         self
     }
 

@@ -31,6 +31,7 @@
 
 use super::accel_fit::{TiltParams, TiltSensitivity};
 use super::blocks::Block;
+use crate::wrist::lever::{self, cross_matrix};
 use alloc::collections::VecDeque;
 use glam::{DMat3, DVec3};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
@@ -113,9 +114,7 @@ impl Gravity {
 /// The matrix that takes a lever arm, m, to its acceleration at a block,
 /// m/s^2: `w x (w x r) + dw x r` (the block's mean rate and its change).
 fn lever_matrix(block: &Block) -> DMat3 {
-    let w = block.rate_dps * DEG;
-    let dw = block.angular_accel_dps2 * DEG;
-    cross_matrix(w) * cross_matrix(w) + cross_matrix(dw)
+    lever::lever_matrix(block.rate_dps * DEG, block.angular_accel_dps2 * DEG)
 }
 
 /// What an accelerometer at `lever_m` from the point the sensor turns
@@ -370,13 +369,4 @@ impl ScaleEvidence {
             DVec3::new(sd(0), sd(1), sd(2)),
         )
     }
-}
-
-/// `[v]x`: the matrix of `w -> v x w`.
-fn cross_matrix(v: DVec3) -> DMat3 {
-    DMat3::from_cols(
-        DVec3::new(0.0, v.z, -v.y),
-        DVec3::new(-v.z, 0.0, v.x),
-        DVec3::new(v.y, -v.x, 0.0),
-    )
 }
