@@ -134,16 +134,9 @@ impl SensorTracker {
     }
 
     /// Fits the accelerometer's lever arm as the samples come and takes its
-    /// acceleration off each reading ([`LeverArm`]). Only where the
-    /// calibration ([`Self::with_calibration`]) knows the gyroscope's scale
-    /// on some axis: with the scale unknown, the estimator's gravity errs
-    /// in step with the rate, which the arm's acceleration also follows,
-    /// and the fit takes one for the other (the simulated butterfly-fast
-    /// trial, a unit's first, read worse on every seed).
+    /// acceleration off each reading ([`LeverArm`]).
     pub fn taking_off_lever_arm(mut self) -> Self {
-        if self.calibration.gyro_scale_seen.any() {
-            self.lever = Some(LeverArm::new(self.params.lever));
-        }
+        self.lever = Some(LeverArm::new(self.params.lever));
         self
     }
 
@@ -293,13 +286,13 @@ impl SensorTracker {
         }
         let gyr = DVec3::from_array(self.calibration.gyro_dps(s.gyro_dps)) * DEG;
         let mut acc_g = DVec3::from_array(self.calibration.accel_g(s.accel_g));
+        let rate = gyr - vqf.bias_estimate().0;
         if let Some(lever) = self.lever.as_mut() {
             let gravity_g = vqf.quat_6d().inverse() * DVec3::Z;
-            let rate = gyr - vqf.bias_estimate().0;
             acc_g -= lever.push(rate, step_ms / 1000.0, acc_g, gravity_g);
         }
         let disturbed = (acc_g.length() - 1.0).abs() > p.disturbance_g;
-        let rate_dps = (gyr - vqf.bias_estimate().0).length() / DEG;
+        let rate_dps = rate.length() / DEG;
         let quiet = !disturbed && rate_dps < p.fast_max_rate_dps;
         let still = rate_dps < p.still_rate_dps && (acc_g.length() - 1.0).abs() < p.still_g;
         // After a saturation the integration has already failed: correct

@@ -85,16 +85,27 @@ impl WristStream {
 
     /// Corrects each sensor's samples by its unit's calibration, [hand,
     /// forearm], from the unit's history (its earlier trials' evidence:
-    /// [`super::selfcal::UnitEvidence::calibration`]); where that knows the
-    /// gyroscope, the accelerometer's lever arm is fitted and taken off too
-    /// ([`SensorTracker::taking_off_lever_arm`]).
+    /// [`super::selfcal::UnitEvidence::calibration`]). Where a calibration
+    /// knows the gyroscope's scale on some axis, the accelerometer's lever
+    /// arm is fitted and taken off too
+    /// ([`SensorTracker::taking_off_lever_arm`]); not elsewhere: with the
+    /// scale unknown, the estimator's gravity errs in step with the rate,
+    /// which the arm's acceleration also follows, and the fit takes one for
+    /// the other (the simulated butterfly-fast trial, a unit's first, read
+    /// worse on every seed).
     pub fn with_calibrations(mut self, calibrations: [SelfCalibration; 2]) -> Self {
+        let tracked = |tracker: SensorTracker, calibration: SelfCalibration| {
+            let knows_gyro = calibration.gyro_scale_seen.any();
+            let tracker = tracker.with_calibration(calibration);
+            if knows_gyro {
+                tracker.taking_off_lever_arm()
+            } else {
+                tracker
+            }
+        };
         let [hand, forearm] = calibrations;
-        self.hand = self.hand.with_calibration(hand).taking_off_lever_arm();
-        self.forearm = self
-            .forearm
-            .with_calibration(forearm)
-            .taking_off_lever_arm();
+        self.hand = tracked(self.hand, hand);
+        self.forearm = tracked(self.forearm, forearm);
         self
     }
 
