@@ -1,6 +1,7 @@
 //! The wrist method's speed, native: `cargo bench -p jointlab-fusion --bench wrist`.
 //! Targets: offline, a 10-minute two-sensor recording in under 200 ms;
-//! streaming, under 5 microseconds per sample.
+//! streaming, under 5 microseconds per sample, as a unit's first trial and
+//! with its history (which adds each accelerometer's lever arm fit).
 
 mod common;
 
@@ -21,7 +22,11 @@ fn main() {
     let mut group = c.benchmark_group("wrist_streaming");
     group.throughput(Throughput::Elements(common::samples(&input) as u64));
     group.bench_function("10min_every_sample", |b| {
-        b.iter(|| black_box(common::streaming(black_box(&input), &times)))
+        b.iter(|| black_box(common::streaming(black_box(&input), &times, None)))
+    });
+    let history = common::history_knowing_scales();
+    group.bench_function("10min_every_sample_with_history", |b| {
+        b.iter(|| black_box(common::streaming(black_box(&input), &times, Some(history))))
     });
     group.finish();
     c.final_summary();

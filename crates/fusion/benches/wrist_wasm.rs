@@ -1,6 +1,6 @@
 //! The wrist method's speed in headless Chromium (wasm):
 //! `cargo bench -p jointlab-fusion --target wasm32-unknown-unknown --bench wrist_wasm`.
-//! Same input and the same two measurements as the native `wrist` bench.
+//! Same input and the same three measurements as the native `wrist` bench.
 
 #[cfg(target_arch = "wasm32")]
 mod common;
@@ -22,7 +22,11 @@ mod browser {
             b.iter(|| black_box(common::offline(black_box(&input))))
         });
         c.bench_function("wrist_streaming_10min_every_sample", |b| {
-            b.iter(|| black_box(common::streaming(black_box(&input), &times)))
+            b.iter(|| black_box(common::streaming(black_box(&input), &times, None)))
+        });
+        let history = common::history_knowing_scales();
+        c.bench_function("wrist_streaming_10min_every_sample_with_history", |b| {
+            b.iter(|| black_box(common::streaming(black_box(&input), &times, Some(history))))
         });
     }
 }

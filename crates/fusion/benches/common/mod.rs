@@ -1,9 +1,9 @@
 //! What the wrist benches measure, native and in the browser alike: a
 //! 10-minute two-sensor recording (the simulator's session, first 10
 //! minutes), the offline form on it, and the streaming form fed every
-//! sample in arrival order.
+//! sample in arrival order, as a unit's first trial and as a later one.
 
-use jointlab_fusion::wrist::{self, WristParams, WristStream};
+use jointlab_fusion::wrist::{self, SelfCalibration, WristParams, WristStream};
 use jointlab_fusion::{AngleSeries, Method, Roles, RunOptions, TwoSensorInput};
 use jointlab_sim::{Scenario, Simulator};
 
@@ -17,12 +17,31 @@ pub fn offline(input: &TwoSensorInput) -> AngleSeries {
     Method::Best.run(input, &RunOptions::default())
 }
 
+/// A calibration from a unit's history that has shown its gyroscope's
+/// scale on every axis (here, none to correct): the streaming form then
+/// learns no scale and fits each accelerometer's lever arm instead.
+pub fn history_knowing_scales() -> [SelfCalibration; 2] {
+    [SelfCalibration {
+        gyro_scale_seen: glam::BVec3::TRUE,
+        ..SelfCalibration::default()
+    }; 2]
+}
+
 /// Every sample of both sensors through the streaming form, hand and
-/// forearm alternating as they arrive, as on both units' first trial (each
-/// gyroscope's scale learnt as it goes); returns the outputs' count.
-pub fn streaming(input: &TwoSensorInput, times_s: &[f64]) -> usize {
-    let mut stream = WristStream::new(WristParams::default(), wrist::gyro_clip_dps(&input.scale))
-        .learning_unseen_scales();
+/// forearm alternating as they arrive, each unit corrected by `history`
+/// (none: both units' first trial) and each gyroscope's scale learnt as it
+/// goes where the history has not shown it, as the app runs it; returns
+/// the outputs' count.
+pub fn streaming(
+    input: &TwoSensorInput,
+    times_s: &[f64],
+    history: Option<[SelfCalibration; 2]>,
+) -> usize {
+    let mut stream = WristStream::new(WristParams::default(), wrist::gyro_clip_dps(&input.scale));
+    if let Some(calibrations) = history {
+        stream = stream.with_calibrations(calibrations);
+    }
+    let mut stream = stream.learning_unseen_scales();
     let mut outputs = 0;
     let mut count = |_| outputs += 1;
     for (k, &time_s) in times_s.iter().enumerate() {

@@ -53,9 +53,11 @@ impl Default for LeverParams {
 #[derive(Clone, Debug)]
 pub struct LeverArm {
     params: LeverParams,
-    /// The arm, m (sensor frame), and its covariance, m^2.
+    /// The arm, m (sensor frame), and its information (the inverse of
+    /// its covariance), 1/m^2: kept rather than the covariance, so that a
+    /// sample costs one inversion.
     arm_m: DVec3,
-    covariance: DMat3,
+    information: DMat3,
     /// The last rate, rad/s, and the angular acceleration, rad/s^2.
     last_rate: Option<DVec3>,
     angular_accel: DVec3,
@@ -75,7 +77,7 @@ impl LeverArm {
         Self {
             params,
             arm_m: DVec3::ZERO,
-            covariance: DMat3::from_diagonal(DVec3::splat(prior)),
+            information: DMat3::from_diagonal(DVec3::splat(1.0 / prior)),
             last_rate: None,
             angular_accel: DVec3::ZERO,
             slow_lever: DMat3::ZERO,
@@ -109,13 +111,11 @@ impl LeverArm {
         let residual = y - h * self.arm_m;
         self.reading_energy += y.length_squared();
         self.residual_energy += residual.length_squared();
-        // Three rows at once, in information form.
+        // Three rows at once, in information form; it holds the prior, so
+        // it is always invertible.
         let noise = p.noise_m_s2 * p.noise_m_s2;
-        let information = self.covariance.inverse() + h.transpose() * h / noise;
-        if information.determinant() > 0.0 {
-            self.covariance = information.inverse();
-            self.arm_m += self.covariance * h.transpose() * residual / noise;
-        }
+        self.information += h.transpose() * h / noise;
+        self.arm_m += self.information.inverse() * h.transpose() * residual / noise;
         lever * self.arm_m * self.explained() / STANDARD_GRAVITY_M_S2
     }
 
