@@ -19,7 +19,9 @@ pub fn offline(input: &TwoSensorInput) -> AngleSeries {
 
 /// A calibration from a unit's history that has shown its gyroscope's
 /// scale on every axis (here, none to correct): the streaming form then
-/// learns no scale and fits each accelerometer's lever arm instead.
+/// learns no scale and fits each accelerometer's lever arm instead. The
+/// session's own evidence would not do: it does not show both units'
+/// scales well enough to apply, so one tracker would learn its scale.
 pub fn history_knowing_scales() -> [SelfCalibration; 2] {
     [SelfCalibration {
         gyro_scale_seen: glam::BVec3::TRUE,
